@@ -1,0 +1,45 @@
+// headless.cpp: `temos-viz --headless`: gather motions from files and the model, then write the
+// requested outputs. Output paths are checked before any expensive work, so a bad path fails fast.
+#include <cstdio>
+
+#include "app/commands.h"
+#include "motion/error.h"
+#include "motion/import.h"
+#include "motion/motion_info.h"
+
+namespace tv {
+namespace {
+
+std::vector<Motion> gather_motions(const CliParams& params) {
+    std::vector<Motion> motions;
+    for (const std::string& path : params.motion_files) motions.push_back(load_motion_file(path));
+    if (!params.texts.empty() || !params.interpolate.empty()) {
+        std::vector<Motion> generated = generate_motions(params);
+        motions.insert(motions.end(), generated.begin(), generated.end());
+    }
+    return motions;
+}
+
+bool wants_render(const CliParams& params) {
+    return !params.render_path.empty() || !params.frames_dir.empty() || !params.video_path.empty();
+}
+
+}  // namespace
+
+int run_headless(const CliParams& params) {
+    const bool has_source = !params.motion_files.empty() || !params.texts.empty() || !params.interpolate.empty();
+    if (!has_source) throw InputError("--headless: no motion source (give --motion FILE, --text or --interpolate)");
+    if (!params.info && params.export_path.empty() && !wants_render(params))
+        throw InputError("--headless: nothing to do (give --info, --export FILE or --render FILE)");
+    if (!params.export_path.empty()) check_export_request(params);
+    if (wants_render(params)) check_render_request(params);
+
+    const std::vector<Motion> motions = gather_motions(params);
+    if (params.info)
+        for (const Motion& m : motions) std::fputs(format_motion_info(m).c_str(), stdout);
+    if (!params.export_path.empty()) export_motions(motions, params);
+    if (wants_render(params)) render_motions(motions, params);
+    return 0;
+}
+
+}  // namespace tv

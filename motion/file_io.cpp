@@ -1,0 +1,78 @@
+// file_io.cpp: whole-file reads and write-to-temporary-then-rename.
+#include "motion/file_io.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "motion/error.h"
+
+namespace tv {
+
+namespace fs = std::filesystem;
+
+void throw_input_error(const std::string& path, int line, const std::string& message) {
+    std::string where = path;
+    if (line > 0) where += ":" + std::to_string(line);
+    throw InputError(where + ": " + message);
+}
+
+std::string read_file(const std::string& path) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw_input_error(path, 0, "is a directory, expected a file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw_input_error(path, 0, std::string("cannot open: ") + std::strerror(errno));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw_input_error(path, 0, "read error");
+    return ss.str();
+}
+
+void check_output_path(const std::string& path) {
+    if (path.empty()) throw InputError("output path is empty");
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw_input_error(path, 0, "is a directory, expected a file name");
+    fs::path parent = fs::path(path).parent_path();
+    if (parent.empty()) parent = ".";
+    if (!fs::is_directory(parent, ec))
+        throw_input_error(path, 0, "output directory '" + parent.string() + "' does not exist");
+    if (::access(parent.c_str(), W_OK) != 0)
+        throw_input_error(path, 0, "output directory '" + parent.string() + "' is not writable");
+}
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+    check_output_path(path);
+    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw_input_error(path, 0, std::string("cannot create: ") + std::strerror(errno));
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        out.flush();
+        if (!out) {
+            out.close();
+            std::remove(tmp.c_str());
+            throw_input_error(path, 0, "write failed (disk full?)");
+        }
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        std::remove(tmp.c_str());
+        throw_input_error(path, 0, "cannot rename temporary file into place: " + ec.message());
+    }
+}
+
+std::string file_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+}  // namespace tv

@@ -1,0 +1,28 @@
+// file_io.h: whole-file reads and crash-safe writes shared by every importer and exporter.
+//
+// Every output of the project goes through write_file_atomically, so a failed or interrupted
+// export never leaves a half-written file: data goes to a temporary file in the same directory,
+// which is renamed over the target only once it is complete.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tv {
+
+// Reads a whole file; throws InputError naming the path when it is missing or unreadable.
+std::string read_file(const std::string& path);
+
+// Writes `bytes` to `path` via a temporary file + rename. Throws InputError (naming the path) when
+// the directory does not exist, the path is a directory, or it is not writable.
+void write_file_atomically(const std::string& path, const std::string& bytes);
+
+// Checks up front that `path` could be written (parent directory exists and is writable, path is
+// not a directory), so commands can refuse before doing expensive work. Throws InputError.
+void check_output_path(const std::string& path);
+
+// Lower-case extension with the dot (".npy"), or "" when there is none.
+std::string file_extension(const std::string& path);
+
+}  // namespace tv

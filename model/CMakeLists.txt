@@ -1,2 +1,8 @@
-# TEMPORARY scaffold: the model layer arrives with issue 4.
-add_library(tv_model INTERFACE)
+# The model layer: LibTorch on the CPU. Its public headers are torch-free; only a few .cpp files
+# include <torch/torch.h> (each such TU costs ~15 s and 1 GB to compile).
+find_package(Torch REQUIRED)
+file(GLOB MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(tv_model STATIC ${MODEL_SOURCES})
+target_include_directories(tv_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tv_model PUBLIC tv_motion PRIVATE ${TORCH_LIBRARIES})
+target_compile_options(tv_model PRIVATE -Wall -Wextra)

@@ -1,0 +1,1 @@
+# Renderer tests (replaced by the renderer issue).

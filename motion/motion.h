@@ -24,6 +24,10 @@ struct MotionProvenance {
     long long seed = -1;  // sampling seed, -1 when not sampled
     float fact = 1.0f;    // sigma multiplier used
     int sample_index = -1;
+    // Imported files: the source's own rate and length before resampling to 12.5 fps (0: unknown),
+    // so --info can report the source duration as its header states it (source_frames / source_fps).
+    double source_fps = 0.0;
+    long long source_frames = 0;
 };
 
 struct Motion {

@@ -1,0 +1,35 @@
+// display_transform.cpp: TEMOS frame <-> display frame for whole motions.
+#include "motion/display_transform.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace tv {
+
+float motion_min_height(const Motion& motion) {
+    if (motion.joints.empty()) return 0.0f;
+    float lo = motion.joints[0].y;
+    for (const glm::vec3& p : motion.joints) lo = std::min(lo, p.y);
+    return lo;
+}
+
+std::vector<glm::vec3> motion_to_display(const Motion& motion, const DisplayOptions& options) {
+    const float shift = options.floor_at_zero ? motion_min_height(motion) : 0.0f;
+    std::vector<glm::vec3> out(motion.joints.size());
+    for (size_t i = 0; i < out.size(); ++i) {
+        glm::vec3 p = motion.joints[i];
+        p.y -= shift;
+        out[i] = temos_to_display(p);
+    }
+    return out;
+}
+
+Motion motion_from_display(const std::vector<glm::vec3>& positions, float fps) {
+    if (positions.size() % kNumJoints != 0)
+        throw std::invalid_argument("motion_from_display: size is not a multiple of 21 joints");
+    Motion m = make_motion(static_cast<int>(positions.size() / kNumJoints), fps);
+    for (size_t i = 0; i < positions.size(); ++i) m.joints[i] = display_to_temos(positions[i]);
+    return m;
+}
+
+}  // namespace tv

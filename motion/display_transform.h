@@ -1,0 +1,45 @@
+// display_transform.h: the one conversion between the TEMOS frame and the display/world frame.
+//
+// The TEMOS frame (motion.h) is a mirror image of the world in MMM units. Viewing and exporting
+// need a right-handed, Y-up frame in metres; this header is the ONLY place that conversion lives,
+// used by the renderer's input and the glTF/BVH exporters (and the importers going back):
+//   display = (-x, y, z) * kDisplayScale
+// The x -> -x flip undoes the mirror (the body keeps facing +Z, its right side moves to -X as in
+// any right-handed Y-up viewer), and 1/640 m per unit is the official renderer's 0.75/480, which
+// shows the normalised MMM body (root ~540 units) as an average ~1.7 m SMPL-sized figure.
+#pragma once
+
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "motion/motion.h"
+
+namespace tv {
+
+constexpr float kDisplayScale = 1.0f / 640.0f;  // metres per MMM unit on screen and in exports
+
+inline glm::vec3 temos_to_display(const glm::vec3& p) {
+    return glm::vec3(-p.x * kDisplayScale, p.y * kDisplayScale, p.z * kDisplayScale);
+}
+inline glm::vec3 display_to_temos(const glm::vec3& p) {
+    return glm::vec3(-p.x / kDisplayScale, p.y / kDisplayScale, p.z / kDisplayScale);
+}
+
+struct DisplayOptions {
+    // Shift vertically so the motion's lowest joint over all frames is at y = 0 (feet on the grid).
+    bool floor_at_zero = false;
+};
+
+// Lowest y over all joints and frames, in TEMOS units (0 for an empty motion). floor_at_zero
+// subtracts exactly this, so nothing goes below the ground plane.
+float motion_min_height(const Motion& motion);
+
+// All joint positions of a motion in the display frame (metres), frames x 21, row-major by frame.
+std::vector<glm::vec3> motion_to_display(const Motion& motion, const DisplayOptions& options = {});
+
+// Back to the TEMOS frame: `positions` is frames x 21 in display metres. Throws
+// std::invalid_argument when the size is not a multiple of 21.
+Motion motion_from_display(const std::vector<glm::vec3>& positions, float fps);
+
+}  // namespace tv

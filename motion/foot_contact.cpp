@@ -1,0 +1,50 @@
+// foot_contact.cpp: foot heights above the soft-min floor and ground-plane speeds.
+#include "motion/foot_contact.h"
+
+#include <cmath>
+
+#include "motion/features.h"
+
+namespace tv {
+
+std::vector<std::array<FootState, 4>> foot_states(const Motion& motion, const FootContactParams& params) {
+    const int T = motion.frames();
+    std::vector<std::array<FootState, 4>> states(static_cast<size_t>(T));
+    if (T == 0) return states;
+    const double floor = soft_min_floor(motion);
+    // Displacement per frame -> units per 1/12.5 s.
+    const double to_speed = static_cast<double>(motion.fps) / static_cast<double>(kTemosFps);
+    for (int t = 0; t < T; ++t) {
+        for (int k = 0; k < 4; ++k) {
+            const int j = kFootJoints[k];
+            const glm::vec3 p = motion.at(t, j);
+            if (p.y - floor > params.height) {
+                states[t][k] = FootState::kAir;
+                continue;
+            }
+            double speed = 0.0;
+            if (T > 1) {
+                const int a = t == 0 ? 0 : t - 1, b = t == 0 ? 1 : t;
+                const glm::vec3 d = motion.at(b, j) - motion.at(a, j);
+                speed = std::sqrt(static_cast<double>(d.x) * d.x + static_cast<double>(d.z) * d.z) * to_speed;
+            }
+            states[t][k] = speed > params.speed ? FootState::kSliding : FootState::kPlanted;
+        }
+    }
+    return states;
+}
+
+double foot_skating_ratio(const Motion& motion, const FootContactParams& params) {
+    const auto states = foot_states(motion, params);
+    if (states.empty()) return 0.0;
+    size_t sliding = 0;
+    for (const auto& s : states)
+        for (FootState f : s)
+            if (f == FootState::kSliding) {
+                ++sliding;
+                break;
+            }
+    return static_cast<double>(sliding) / static_cast<double>(states.size());
+}
+
+}  // namespace tv

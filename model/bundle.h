@@ -11,9 +11,23 @@
 //   vocab.txt             the WordPiece vocabulary (text encoder kind "distilbert")
 //   ...                   other kinds name their own files (TextEncoderConfig::files)
 //
-// The feature normalisation (mean/std, float32 [64]) lives in config.json ("normalization") so that
-// a bundle states in one readable file what its numbers mean; floats are written with 9 significant
-// digits, which round-trips float32 exactly.
+// The feature normalisation (mean/std, float32 [64]) lives in config.json ("features.mean",
+// "features.std") so that a bundle states in one readable file what its numbers mean; floats are
+// written with 9 significant digits, which round-trips float32 exactly.
+//
+// config.json (format_version 1), every field required unless marked optional:
+//   { "format": "temos-viz-bundle", "format_version": 1, "provenance": "..." (optional),
+//     "weights": "weights.safetensors",
+//     "architecture": { "latent_dim": 256, "ff_size": 1024, "num_heads": 4, "num_layers": 6,
+//                       "dropout": 0.1, "activation": "gelu", "nfeats": 64, "max_frames": 5000 },
+//     "text_encoder": { "kind": "distilbert",
+//                       "distilbert": { "vocab_size": 30522, "dim": 768, "num_layers": 6,
+//                                       "num_heads": 12, "hidden_dim": 3072, "max_positions": 512,
+//                                       "layer_norm_eps": 1e-12 },        (kind "distilbert")
+//                       "glove": { "vocab_size": N, "dim": 100 },          (kind "glove")
+//                       "files": { "vocab": "vocab.txt" } },
+//     "features": { "kind": "rifke", "heading_mode": "official_knees_elbows", "fps": 12.5,
+//                   "mean": [64 numbers], "std": [64 numbers] } }
 //
 // Loading checks: config fields (an InputError names "config.json: field 'architecture.num_heads'"),
 // presence of the files, and, through check_tensors(), that the weights are exactly the tensors the

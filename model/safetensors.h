@@ -74,6 +74,8 @@ struct SafeTensorsLoadOptions {
 // the mapping and is cheap to move. Data pointers are valid as long as the object lives.
 class SafeTensors {
 public:
+    // An empty set (no tensors, origin ""), e.g. a member assigned later.
+    SafeTensors() = default;
     // Maps and validates a file. Throws InputError naming the path.
     static SafeTensors load(const std::string& path, const SafeTensorsLoadOptions& options = {});
     // Validates bytes already in memory (the fuzz tests' entry point); `origin` names them in errors.
@@ -102,7 +104,6 @@ public:
 
 private:
     struct Storage;
-    SafeTensors() = default;
     void validate(const SafeTensorsLoadOptions& options);
 
     std::shared_ptr<const Storage> storage_;

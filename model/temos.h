@@ -1,0 +1,175 @@
+// temos.h: run a TEMOS model bundle: text -> latent -> motions, motion -> latent, interpolation.
+//
+// The public, torch-free inference API of the model layer, used by the CLI (app/generate_cli.cpp,
+// app/bench_cli.cpp), the GUI's worker thread (issue 6) and the evaluation (issue 5). The network
+// itself is model/temos_net_torch.h; this header hides it (pimpl) so that no other layer compiles
+// LibTorch headers.
+//
+// What happens for one prompt (temos.md sec. 3):
+//   text --tokenizer--> ids --text encoder (ONCE)--> (mu, sigma)
+//        --z_i = mu + fact * sigma * eps_i--> N latents (eps [N, 256] drawn on the CPU after
+//          manual_seed(seed): seed 0's first row is the release's first sample; mean mode: z = mu)
+//        --ONE batched decoder pass--> normalised features [N, T, 64] --un-normalise with the
+//          bundle's mean/std--> inverse rifke (motion/features.h) --> N motions [T, 21, 3] at 12.5 fps
+//          in the TEMOS frame (Y up, MMM units, mirrored world; see motion/motion.h).
+// Every sample of one call has the same length T, so callers can stack them ([N, T, 21, 3]).
+//
+// Threading: a Temos object may be used from any ONE thread at a time (the GUI's worker); calls
+// are serialised by an internal mutex anyway. Torch's intra-op thread count is set from
+// TemosParams::threads at every call, on the calling thread.
+//
+// Errors: bad input (empty text, duration <= 0 / NaN / > 5000 frames, N = 0 or > 1000, latent of
+// the wrong width, a broken bundle) throws tv::InputError naming the field; anything else is a bug.
+//
+// Basic usage:
+//   auto model = tv::Temos::load("assets/model");
+//   tv::GenerateOptions opt;  opt.samples = 3;  opt.frames = tv::duration_frames(4.8, false);
+//   std::vector<tv::Motion> motions = model->generate("a person walks forward", opt);
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/bundle.h"
+#include "motion/motion.h"
+
+namespace tv {
+
+constexpr int kTemosMaxFrames = 5000;   // positional-encoding table length
+constexpr int kTemosMaxSamples = 1000;
+// The official model was trained on motions of 10..500 frames (0.8..40 s); longer or shorter
+// durations run but leave the training distribution.
+constexpr int kTemosTrainedMinFrames = 10;
+constexpr int kTemosTrainedMaxFrames = 500;
+// Default duration of the CLI and GUI: 5 s (a typical KIT-ML motion; 63 frames).
+constexpr double kTemosDefaultSeconds = 5.0;
+
+struct TemosParams {
+    int threads = 1;                 // torch intra-op threads; 0: leave torch's setting alone
+    // Store DistilBERT's linear weights as bfloat16 (AVX-512 BF16): about 2x faster text encoding,
+    // features change by ~1e-2 of their std (see the benchmark). Off by default: fp32 is exact.
+    bool bf16_text_encoder = false;
+    // Same for the decoder's feed-forward weights (the bulk of its FLOPs).
+    bool bf16_decoder = false;
+    bool check_finite = true;        // scan the weights for NaN/Inf when loading
+};
+TemosParams temos_default_params();
+
+// Frames for a duration given in seconds (rounded at 12.5 fps) or in 12.5-fps frames (must be an
+// integer). Throws InputError naming `what` unless the result is in 1..kTemosMaxFrames and the
+// value is finite and > 0.
+int duration_frames(double value, bool in_frames, const std::string& what = "duration");
+
+// A diagonal Gaussian in the latent space.
+struct LatentGaussian {
+    std::vector<float> mu;      // [256]
+    std::vector<float> logvar;  // [256]
+    std::vector<float> sigma;   // exp(logvar / 2)
+};
+
+// What the tokenizer made of a prompt, for the GUI and warnings.
+struct TextTokens {
+    std::vector<int> ids;                     // including [CLS]/[SEP] for DistilBERT
+    std::vector<std::string> tokens;          // pieces as the model sees them
+    std::vector<std::string> unknown_words;   // words mapped to [UNK] (or the kind's unknown token)
+    bool truncated = false;                   // never for DistilBERT (it refuses > 512 tokens)
+};
+
+struct EncodedText {
+    std::string text;
+    TextTokens tokens;
+    LatentGaussian latent;
+};
+
+struct SampleOptions {
+    int samples = 1;        // 1..1000
+    long long seed = 0;     // manual_seed(seed), then eps = randn([samples, 256])
+    double fact = 1.0;      // sigma multiplier
+    bool mean = false;      // z = mu (all samples identical; samples forced to 1 by generate())
+};
+
+struct GenerateOptions : SampleOptions {
+    int frames = 63;        // 1..5000 (use duration_frames())
+};
+
+// One end of an interpolation: a prompt, or a motion (encoded with the motion encoder).
+struct LatentEndpoint {
+    std::string text;       // used when motion.frames() == 0
+    Motion motion;
+    static LatentEndpoint from_text(std::string t) { LatentEndpoint e; e.text = std::move(t); return e; }
+    static LatentEndpoint from_motion(Motion m) { LatentEndpoint e; e.motion = std::move(m); return e; }
+    bool is_motion() const { return motion.frames() > 0; }
+};
+
+struct InterpolationOptions {
+    int steps = 5;           // K >= 2 latents, alpha = k / (K - 1)
+    bool spherical = false;  // slerp instead of lerp
+    // true: interpolate the means (mu_A -> mu_B). false: sample both ends with ONE shared eps
+    // (z = mu + fact * sigma * eps) and interpolate those, so a diverse sample moves smoothly.
+    bool use_mean = false;
+    long long seed = 0;
+    double fact = 1.0;
+    int frames = 63;
+};
+
+// Linear or spherical interpolation of two latents at the given alphas (slerp falls back to lerp
+// when the vectors are (anti)parallel). Throws InputError for mismatched sizes.
+std::vector<std::vector<float>> interpolate_latents(const std::vector<float>& a, const std::vector<float>& b,
+                                                    const std::vector<double>& alphas, bool spherical);
+// alpha_k = k / (steps - 1), k = 0..steps-1; InputError unless 2 <= steps <= 1000.
+std::vector<double> interpolation_alphas(int steps);
+
+class Temos {
+public:
+    // Loads and checks a bundle directory (config, weights: every name/shape/dtype, finiteness;
+    // vocabulary). Throws InputError naming the file and the field or tensor.
+    static std::unique_ptr<Temos> load(const std::string& bundle_dir, const TemosParams& params = temos_default_params());
+    ~Temos();
+    Temos(const Temos&) = delete;
+    Temos& operator=(const Temos&) = delete;
+
+    const BundleConfig& config() const;
+    const std::string& bundle_dir() const;
+    const TemosParams& params() const;
+    int latent_dim() const;
+    double load_seconds() const;          // wall time of load()
+    std::string summary() const;          // one line: kind, sizes, provenance
+
+    // Tokenisation only (cheap; for live display). Throws InputError like encode_text.
+    TextTokens tokenize(const std::string& text) const;
+    // The text encoder: (mu, logvar, sigma) of one prompt. InputError for an empty text.
+    EncodedText encode_text(const std::string& text);
+    // Several prompts in ONE padded batch (key-padding masks; what training/eval use).
+    std::vector<EncodedText> encode_texts(const std::vector<std::string>& texts);
+    // The motion encoder on a motion at 12.5 fps (2..5000 frames): features (heading mode of the
+    // bundle), normalised with the bundle's mean/std, encoded.
+    LatentGaussian encode_motion(const Motion& motion);
+    // Same on already normalised features, frames x 64 (parity tests).
+    LatentGaussian encode_features(const std::vector<float>& normalised, int frames);
+
+    // z = mu + fact * sigma * eps (or mu in mean mode), one row per sample.
+    std::vector<std::vector<float>> sample_latents(const LatentGaussian& latent, const SampleOptions& options) const;
+
+    // Decoder: ONE batched pass for all latents, all `frames` long. Normalised features, [frames * 64] each.
+    std::vector<std::vector<float>> decode_features(const std::vector<std::vector<float>>& latents, int frames);
+    // The general (training-path) decoder with per-latent lengths in one padded batch; padded
+    // frames are not returned (each result has lengths[i] * 64 values). For tests.
+    std::vector<std::vector<float>> decode_features_padded(const std::vector<std::vector<float>>& latents,
+                                                           const std::vector<int>& lengths);
+    // Latents -> motions (features un-normalised, inverse rifke), 12.5 fps, TEMOS frame.
+    std::vector<Motion> decode(const std::vector<std::vector<float>>& latents, int frames);
+
+    // Text -> N motions (text encoded once, one decoder pass). Labels "#1".."#N"; provenance
+    // holds the text, seed, fact and sample index (seed -1 and sample 0 in mean mode).
+    std::vector<Motion> generate(const std::string& text, const GenerateOptions& options);
+    // K motions from A to B (texts or motions in any combination), decoded in one batch.
+    std::vector<Motion> interpolate(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& options);
+
+private:
+    struct Impl;
+    explicit Temos(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tv

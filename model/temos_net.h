@@ -1,0 +1,75 @@
+// temos_net.h: the TEMOS network's architecture description and its tensor list (torch-free).
+//
+// Used by model/temos.cpp (loading a bundle), the bundle check (model/bundle.h: every tensor a
+// bundle must hold, with its shape), training (issue 5: architecture sizes are options) and tests
+// (parameter counts). The LibTorch modules themselves live in model/temos_net_torch.h, which only
+// model/ and training code include. Sizes and names follow ../shared/reference/temos.md sec. 3-4.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/bundle.h"
+
+namespace tv {
+
+// DistilBERT (base, uncased) sizes. Only used by the "distilbert" text-encoder kind.
+struct DistilBertArch {
+    int64_t vocab_size = 30522;
+    int64_t dim = 768;
+    int64_t layers = 6;
+    int64_t heads = 12;
+    int64_t hidden = 3072;
+    int64_t max_positions = 512;
+    double layer_norm_eps = 1e-12;
+};
+
+// The TEMOS VAE around the text backbone. Defaults are the official kit-mmm-xyz model.
+struct TemosArch {
+    int64_t latent_dim = 256;
+    int64_t ff_size = 1024;
+    int64_t num_layers = 6;
+    // 4, not the 6 the release's config asks for: its key is misspelt and ignored (temos.md sec. 3).
+    int64_t num_heads = 4;
+    double dropout = 0.1;
+    double layer_norm_eps = 1e-5;
+    std::string activation = "gelu";  // feed-forward activation: "gelu" (exact erf) or "relu"
+    int64_t nfeats = 64;           // rifke features per frame
+    int64_t max_positions = 5000;  // rows of the sinusoidal table `pe`
+
+    // Text encoder kind: "distilbert" (the official frozen DistilBERT) or another registered kind
+    // (e.g. "glove" from the training issue). text_width is the width of the backbone's per-token
+    // output that the TEMOS text head projects to latent_dim (768 for DistilBERT, 100 for GloVe).
+    std::string text_kind = "distilbert";
+    int64_t text_width = 768;
+    DistilBertArch bert;
+};
+
+// The architecture a bundle's config.json describes (throws InputError for sizes the network
+// cannot have, e.g. latent_dim not divisible by num_heads, activation other than gelu).
+TemosArch temos_arch_from_config(const BundleConfig& config);
+
+// Every tensor of the model in state_dict order, with the checkpoint's names (float32; this is
+// the list to give check_tensors() of model/bundle.h). The sinusoidal `pe`
+// buffers and DistilBERT's `position_ids` are NOT listed: they are constants we recompute, so a
+// converter drops them. With include_text_backbone = false the DistilBERT tensors are left out
+// (other kinds list their own backbone tensors).
+std::vector<TensorSpec> temos_expected_tensors(const TemosArch& arch, bool include_text_backbone = true);
+
+// Parameter counts, for checks against temos.md sec. 3 (computed from the tensor list).
+struct TemosParamCounts {
+    int64_t encoder_layer = 0;
+    int64_t decoder_layer = 0;
+    int64_t text_head = 0;        // text encoder without the backbone
+    int64_t motion_encoder = 0;
+    int64_t motion_decoder = 0;
+    int64_t trainable = 0;        // text head + motion encoder + decoder
+    int64_t text_backbone = 0;    // DistilBERT: 66,362,880
+};
+TemosParamCounts temos_param_counts(const TemosArch& arch);
+
+// The interleaved sinusoidal positional encoding value pe[p, c] for width d (temos.md sec. 3).
+float temos_positional_encoding(int64_t position, int64_t channel, int64_t d_model);
+
+}  // namespace tv

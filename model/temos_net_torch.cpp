@@ -1,0 +1,383 @@
+// temos_net_torch.cpp: the TEMOS network's LibTorch modules (see temos_net_torch.h).
+#include "model/temos_net_torch.h"
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <mutex>
+
+#include "model/tokenizer.h"
+#include "motion/error.h"
+
+namespace tv::net {
+namespace F = torch::nn::functional;
+
+torch::Tensor positional_encoding_table(int64_t rows, int64_t d) {
+    static std::mutex mutex;
+    static std::map<std::pair<int64_t, int64_t>, torch::Tensor> cache;
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = cache.find({rows, d});
+    if (it != cache.end()) return it->second;
+    // The release: position * exp(arange(0, d, 2) * (-ln 10000 / d)); sin on even, cos on odd.
+    torch::NoGradGuard no_grad;
+    auto position = torch::arange(rows, torch::kFloat32).unsqueeze(1);
+    auto div_term = torch::exp(torch::arange(0, d, 2, torch::kFloat32) * (-std::log(10000.0) / static_cast<double>(d)));
+    auto pe = torch::zeros({rows, d}, torch::kFloat32);
+    pe.index_put_({torch::indexing::Slice(), torch::indexing::Slice(0, torch::indexing::None, 2)},
+                  torch::sin(position * div_term));
+    pe.index_put_({torch::indexing::Slice(), torch::indexing::Slice(1, torch::indexing::None, 2)},
+                  torch::cos(position * div_term));
+    cache[{rows, d}] = pe;
+    return pe;
+}
+
+torch::Tensor lengths_to_valid(const torch::Tensor& lengths, int64_t max_len) {
+    auto range = torch::arange(max_len, lengths.options().dtype(torch::kInt64));
+    return range.unsqueeze(0) < lengths.to(torch::kInt64).unsqueeze(1);
+}
+
+torch::Tensor linear_any(const torch::Tensor& x, const torch::nn::Linear& lin) {
+    const auto& w = lin->weight;
+    if (w.scalar_type() == x.scalar_type()) return torch::linear(x, w, lin->bias);
+    return torch::linear(x.to(w.scalar_type()), w, lin->bias).to(x.scalar_type());
+}
+
+namespace {
+
+torch::nn::Linear make_linear(int64_t in, int64_t out) { return torch::nn::Linear(torch::nn::LinearOptions(in, out)); }
+
+torch::nn::LayerNorm make_norm(int64_t d, double eps) {
+    return torch::nn::LayerNorm(torch::nn::LayerNormOptions({d}).eps(eps));
+}
+
+void to_bf16(torch::nn::Linear& lin, bool on) {
+    torch::NoGradGuard no_grad;
+    const auto dtype = on ? torch::kBFloat16 : torch::kFloat32;
+    lin->weight.set_data(lin->weight.to(dtype));
+    if (lin->bias.defined()) lin->bias.set_data(lin->bias.to(dtype));
+}
+
+torch::Tensor activate(const torch::Tensor& x, bool gelu) { return gelu ? torch::gelu(x) : torch::relu(x); }
+
+torch::Tensor maybe_dropout(const torch::Tensor& x, double p, bool training) {
+    return training && p > 0 ? F::dropout(x, F::DropoutFuncOptions().p(p).training(true)) : x;
+}
+
+// Prepends mu/logvar tokens to x [B, L, D], adds PE, runs the encoder stack, returns outputs 0/1.
+LatentDistribution encode_tail(const torch::Tensor& x, const torch::Tensor& valid, const torch::Tensor& mu_token,
+                               const torch::Tensor& logvar_token, EncoderStack& stack, const TemosArch& arch,
+                               bool training) {
+    const int64_t B = x.size(0), L = x.size(1), D = x.size(2);
+    auto tokens = torch::stack({mu_token, logvar_token}).unsqueeze(0).expand({B, 2, D});
+    auto seq = torch::cat({tokens, x}, 1);
+    seq = seq + positional_encoding_table(arch.max_positions, D).slice(0, 0, L + 2).unsqueeze(0);
+    seq = maybe_dropout(seq, arch.dropout, training);
+    torch::Tensor aug_valid;
+    if (valid.defined())
+        aug_valid = torch::cat({torch::ones({B, 2}, valid.options().dtype(torch::kBool)), valid.to(torch::kBool)}, 1);
+    auto out = stack->forward(seq, aug_valid);
+    return {out.select(1, 0), out.select(1, 1)};
+}
+
+}  // namespace
+
+// ---- attention -------------------------------------------------------------------------------
+
+MultiheadAttentionImpl::MultiheadAttentionImpl(int64_t d, int64_t h, double p)
+    : d_model(d), heads(h), dropout(p) {
+    TORCH_CHECK(d % h == 0, "d_model must be divisible by heads");
+    in_proj_weight = register_parameter("in_proj_weight", torch::empty({3 * d, d}));
+    in_proj_bias = register_parameter("in_proj_bias", torch::zeros({3 * d}));
+    out_proj = register_module("out_proj", make_linear(d, d));
+    // torch.nn.MultiheadAttention's initialisation: xavier_uniform in_proj, zero biases.
+    torch::NoGradGuard no_grad;
+    torch::nn::init::xavier_uniform_(in_proj_weight);
+    out_proj->bias.zero_();
+}
+
+torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& valid) {
+    const int64_t B = x.size(0), S = x.size(1), hd = d_model / heads;
+    torch::Tensor qkv;
+    if (in_proj_weight.scalar_type() == x.scalar_type())
+        qkv = torch::linear(x, in_proj_weight, in_proj_bias);
+    else
+        qkv = torch::linear(x.to(in_proj_weight.scalar_type()), in_proj_weight, in_proj_bias).to(x.scalar_type());
+    auto parts = qkv.view({B, S, 3, heads, hd}).permute({2, 0, 3, 1, 4});  // [3, B, H, S, hd]
+    auto q = parts[0] * (1.0 / std::sqrt(static_cast<double>(hd)));
+    auto scores = torch::matmul(q, parts[1].transpose(-2, -1));  // [B, H, S, S]
+    if (valid.defined())
+        scores = scores.masked_fill(valid.logical_not().view({B, 1, 1, S}), -std::numeric_limits<float>::infinity());
+    auto attn = torch::softmax(scores, -1);
+    attn = maybe_dropout(attn, dropout, is_training());
+    auto ctx = torch::matmul(attn, parts[2]).transpose(1, 2).reshape({B, S, d_model});
+    return linear_any(ctx, out_proj);
+}
+
+torch::Tensor MultiheadAttentionImpl::single_memory(const torch::Tensor& z, int64_t frames) {
+    const int64_t B = z.size(0), hd = d_model / heads;
+    auto w_v = in_proj_weight.slice(0, 2 * d_model, 3 * d_model);
+    auto b_v = in_proj_bias.slice(0, 2 * d_model, 3 * d_model);
+    torch::Tensor v;
+    if (w_v.scalar_type() == z.scalar_type())
+        v = torch::linear(z, w_v, b_v);
+    else
+        v = torch::linear(z.to(w_v.scalar_type()), w_v, b_v).to(z.scalar_type());
+    if (!is_training() || dropout <= 0) return linear_any(v, out_proj);  // [B, D]
+    // The one attention weight (1.0) of each (sample, head, frame) goes through dropout.
+    auto weight = F::dropout(torch::ones({B, frames, heads, 1}, z.options()), F::DropoutFuncOptions().p(dropout).training(true));
+    auto ctx = (weight * v.view({B, 1, heads, hd})).reshape({B, frames, d_model});
+    return linear_any(ctx, out_proj);
+}
+
+// ---- layers ---------------------------------------------------------------------------------
+
+EncoderLayerImpl::EncoderLayerImpl(const TemosArch& a) : dropout(a.dropout), gelu(a.activation != "relu") {
+    self_attn = register_module("self_attn", MultiheadAttention(a.latent_dim, a.num_heads, a.dropout));
+    linear1 = register_module("linear1", make_linear(a.latent_dim, a.ff_size));
+    linear2 = register_module("linear2", make_linear(a.ff_size, a.latent_dim));
+    norm1 = register_module("norm1", make_norm(a.latent_dim, a.layer_norm_eps));
+    norm2 = register_module("norm2", make_norm(a.latent_dim, a.layer_norm_eps));
+}
+
+torch::Tensor EncoderLayerImpl::forward(torch::Tensor x, const torch::Tensor& valid) {
+    const bool tr = is_training();
+    x = norm1(x + maybe_dropout(self_attn->forward(x, valid), dropout, tr));
+    auto ff = linear_any(maybe_dropout(activate(linear_any(x, linear1), gelu), dropout, tr), linear2);
+    return norm2(x + maybe_dropout(ff, dropout, tr));
+}
+
+DecoderLayerImpl::DecoderLayerImpl(const TemosArch& a) : dropout(a.dropout), gelu(a.activation != "relu") {
+    self_attn = register_module("self_attn", MultiheadAttention(a.latent_dim, a.num_heads, a.dropout));
+    multihead_attn = register_module("multihead_attn", MultiheadAttention(a.latent_dim, a.num_heads, a.dropout));
+    linear1 = register_module("linear1", make_linear(a.latent_dim, a.ff_size));
+    linear2 = register_module("linear2", make_linear(a.ff_size, a.latent_dim));
+    norm1 = register_module("norm1", make_norm(a.latent_dim, a.layer_norm_eps));
+    norm2 = register_module("norm2", make_norm(a.latent_dim, a.layer_norm_eps));
+    norm3 = register_module("norm3", make_norm(a.latent_dim, a.layer_norm_eps));
+}
+
+torch::Tensor DecoderLayerImpl::forward(torch::Tensor x, const torch::Tensor& z, const torch::Tensor& valid) {
+    x = norm1(x + maybe_dropout(self_attn->forward(x, valid), dropout, is_training()));
+    return after_self_attention(x, z);
+}
+
+torch::Tensor DecoderLayerImpl::after_self_attention(torch::Tensor x, const torch::Tensor& z) {
+    const bool tr = is_training();
+    auto cross = multihead_attn->single_memory(z, x.size(1));
+    if (cross.dim() == 2) cross = cross.unsqueeze(1);  // one vector per sample, broadcast over frames
+    x = norm2(x + maybe_dropout(cross, dropout, tr));
+    auto ff = linear_any(maybe_dropout(activate(linear_any(x, linear1), gelu), dropout, tr), linear2);
+    return norm3(x + maybe_dropout(ff, dropout, tr));
+}
+
+EncoderStackImpl::EncoderStackImpl(const TemosArch& a) {
+    layers = register_module("layers", torch::nn::ModuleList());
+    for (int64_t i = 0; i < a.num_layers; ++i) layers->push_back(EncoderLayer(a));
+}
+
+torch::Tensor EncoderStackImpl::forward(torch::Tensor x, const torch::Tensor& valid) {
+    for (const auto& layer : *layers) x = layer->as<EncoderLayerImpl>()->forward(x, valid);
+    return x;
+}
+
+DecoderStackImpl::DecoderStackImpl(const TemosArch& a) {
+    layers = register_module("layers", torch::nn::ModuleList());
+    for (int64_t i = 0; i < a.num_layers; ++i) layers->push_back(DecoderLayer(a));
+}
+
+// ---- DistilBERT -----------------------------------------------------------------------------
+
+DistilBertImpl::DistilBertImpl(const DistilBertArch& a) : arch_(a) {
+    auto embeddings = register_module("embeddings", std::make_shared<torch::nn::Module>());
+    word_ = embeddings->register_module("word_embeddings", torch::nn::Embedding(a.vocab_size, a.dim));
+    position_ = embeddings->register_module("position_embeddings", torch::nn::Embedding(a.max_positions, a.dim));
+    emb_norm_ = embeddings->register_module("LayerNorm", make_norm(a.dim, a.layer_norm_eps));
+    auto transformer = register_module("transformer", std::make_shared<torch::nn::Module>());
+    auto list = transformer->register_module("layer", torch::nn::ModuleList());
+    for (int64_t i = 0; i < a.layers; ++i) {
+        auto block = std::make_shared<torch::nn::Module>();
+        auto attention = block->register_module("attention", std::make_shared<torch::nn::Module>());
+        Block b;
+        b.q = attention->register_module("q_lin", make_linear(a.dim, a.dim));
+        b.k = attention->register_module("k_lin", make_linear(a.dim, a.dim));
+        b.v = attention->register_module("v_lin", make_linear(a.dim, a.dim));
+        b.out = attention->register_module("out_lin", make_linear(a.dim, a.dim));
+        b.sa_norm = block->register_module("sa_layer_norm", make_norm(a.dim, a.layer_norm_eps));
+        auto ffn = block->register_module("ffn", std::make_shared<torch::nn::Module>());
+        b.lin1 = ffn->register_module("lin1", make_linear(a.dim, a.hidden));
+        b.lin2 = ffn->register_module("lin2", make_linear(a.hidden, a.dim));
+        b.out_norm = block->register_module("output_layer_norm", make_norm(a.dim, a.layer_norm_eps));
+        list->push_back(block);
+        blocks_.push_back(b);
+    }
+    // Frozen, as in the release.
+    for (auto& p : parameters()) p.set_requires_grad(false);
+}
+
+void DistilBertImpl::set_bf16(bool on) {
+    for (auto& b : blocks_)
+        for (auto* lin : {&b.q, &b.k, &b.v, &b.out, &b.lin1, &b.lin2}) to_bf16(*lin, on);
+    bf16_ = on;
+}
+
+torch::Tensor DistilBertImpl::forward(const torch::Tensor& ids, const torch::Tensor& valid) {
+    // Frozen backbone: no dropout, no gradients, whatever the parent's mode.
+    torch::NoGradGuard no_grad;
+    const int64_t B = ids.size(0), L = ids.size(1), H = arch_.heads, hd = arch_.dim / arch_.heads;
+    TORCH_CHECK(L <= arch_.max_positions, "DistilBERT accepts at most ", arch_.max_positions, " tokens");
+    auto positions = torch::arange(L, ids.options().dtype(torch::kInt64));
+    auto x = emb_norm_(word_(ids) + position_(positions).unsqueeze(0));
+    torch::Tensor key_mask;
+    if (valid.defined()) key_mask = valid.logical_not().view({B, 1, 1, L});
+    const double scale = 1.0 / std::sqrt(static_cast<double>(hd));
+    for (auto& b : blocks_) {
+        auto heads_of = [&](const torch::Tensor& t) { return t.view({B, L, H, hd}).transpose(1, 2); };
+        auto q = heads_of(linear_any(x, b.q) * scale);
+        auto k = heads_of(linear_any(x, b.k));
+        auto v = heads_of(linear_any(x, b.v));
+        auto scores = torch::matmul(q, k.transpose(-2, -1));
+        // HF fills with the dtype's lowest value; it equals -inf after softmax unless a whole row
+        // is masked, which [CLS] prevents.
+        if (key_mask.defined()) scores = scores.masked_fill(key_mask, std::numeric_limits<float>::lowest());
+        auto ctx = torch::matmul(torch::softmax(scores, -1), v).transpose(1, 2).reshape({B, L, arch_.dim});
+        x = b.sa_norm(linear_any(ctx, b.out) + x);
+        auto ff = linear_any(torch::gelu(linear_any(x, b.lin1)), b.lin2);
+        x = b.out_norm(ff + x);
+    }
+    return x;
+}
+
+namespace {
+std::mutex& kinds_mutex() {
+    static std::mutex m;
+    return m;
+}
+
+// The DistilBERT kind's tokenizer: WordPiece on the bundle's vocabulary; unknown words are the
+// basic words whose WordPiece is [UNK].
+std::function<TextTokens(const std::string&)> make_wordpiece_tokenizer(const ModelBundle& bundle) {
+    auto tok = std::make_shared<WordPieceTokenizer>(WordPieceTokenizer::from_vocab_file(bundle.file_for_role("vocab")));
+    const int64_t expected = bundle.config.text_encoder.distilbert.vocab_size;
+    if (static_cast<int64_t>(tok->vocab_size()) != expected)
+        throw InputError(bundle.file_for_role("vocab") + ": " + std::to_string(tok->vocab_size()) +
+                         " tokens, but config.json field 'text_encoder.distilbert.vocab_size' is " + std::to_string(expected));
+    return [tok](const std::string& text) {
+        TextTokens out;
+        out.ids = tok->encode(text);  // InputError: invalid UTF-8, no token, > 512 positions
+        out.tokens.reserve(out.ids.size());
+        for (int id : out.ids) out.tokens.push_back(tok->id_to_token(id));
+        for (const auto& word : tok->basic_words(text)) {
+            auto pieces = tok->wordpiece(word);
+            if (pieces.size() == 1 && pieces[0] == "[UNK]") out.unknown_words.push_back(word);
+        }
+        return out;
+    };
+}
+
+std::map<std::string, TextEncoderKindHooks>& kinds() {
+    static std::map<std::string, TextEncoderKindHooks> k{
+        {"distilbert", TextEncoderKindHooks{[](const TemosArch& a) -> std::shared_ptr<TextBackboneImpl> {
+                                                return std::make_shared<DistilBertImpl>(a.bert);
+                                            },
+                                            make_wordpiece_tokenizer}}};
+    return k;
+}
+}  // namespace
+
+void register_text_encoder_kind(const std::string& kind, TextEncoderKindHooks hooks) {
+    std::lock_guard<std::mutex> lock(kinds_mutex());
+    kinds()[kind] = std::move(hooks);
+}
+
+TextEncoderKindHooks text_encoder_kind(const std::string& kind) {
+    std::lock_guard<std::mutex> lock(kinds_mutex());
+    auto it = kinds().find(kind);
+    if (it != kinds().end()) return it->second;
+    std::string known;
+    for (const auto& entry : kinds()) known += (known.empty() ? "" : ", ") + entry.first;
+    throw InputError("text encoder kind '" + kind + "' is not available in this build (known: " + known + ")");
+}
+
+std::shared_ptr<TextBackboneImpl> make_text_backbone(const TemosArch& arch) {
+    auto backbone = text_encoder_kind(arch.text_kind).make_backbone(arch);
+    if (backbone->width() != arch.text_width)
+        throw InputError("text encoder kind '" + arch.text_kind + "' has width " + std::to_string(backbone->width()) +
+                         " but the architecture says text_width " + std::to_string(arch.text_width));
+    return backbone;
+}
+
+// ---- TEMOS encoders and decoder ---------------------------------------------------------------
+
+TextEncoderImpl::TextEncoderImpl(const TemosArch& a) : arch(a) {
+    text_model = register_module("text_model", make_text_backbone(a));
+    projection_linear = make_linear(a.text_width, a.latent_dim);
+    projection = register_module("projection", torch::nn::Sequential(torch::nn::ReLU(), projection_linear));
+    mu_token = register_parameter("mu_token", torch::randn({a.latent_dim}));
+    logvar_token = register_parameter("logvar_token", torch::randn({a.latent_dim}));
+    seqTransEncoder = register_module("seqTransEncoder", EncoderStack(a));
+}
+
+LatentDistribution TextEncoderImpl::forward(const torch::Tensor& ids, const torch::Tensor& valid) {
+    return head(text_model->forward(ids, valid), valid);
+}
+
+LatentDistribution TextEncoderImpl::head(const torch::Tensor& hidden, const torch::Tensor& valid) {
+    auto x = linear_any(torch::relu(hidden), projection_linear);
+    return encode_tail(x, valid, mu_token, logvar_token, seqTransEncoder, arch, is_training());
+}
+
+MotionEncoderImpl::MotionEncoderImpl(const TemosArch& a) : arch(a) {
+    skel_embedding = register_module("skel_embedding", make_linear(a.nfeats, a.latent_dim));
+    mu_token = register_parameter("mu_token", torch::randn({a.latent_dim}));
+    logvar_token = register_parameter("logvar_token", torch::randn({a.latent_dim}));
+    seqTransEncoder = register_module("seqTransEncoder", EncoderStack(a));
+}
+
+LatentDistribution MotionEncoderImpl::forward(const torch::Tensor& features, const torch::Tensor& valid) {
+    return encode_tail(linear_any(features, skel_embedding), valid, mu_token, logvar_token, seqTransEncoder, arch,
+                       is_training());
+}
+
+MotionDecoderImpl::MotionDecoderImpl(const TemosArch& a) : arch(a) {
+    seqTransDecoder = register_module("seqTransDecoder", DecoderStack(a));
+    final_layer = register_module("final_layer", make_linear(a.latent_dim, a.nfeats));
+}
+
+torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Tensor& valid) {
+    const int64_t B = z.size(0), T = valid.size(1), D = arch.latent_dim;
+    TORCH_CHECK(T <= arch.max_positions, "at most ", arch.max_positions, " frames");
+    auto x = positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0).expand({B, T, D});
+    x = maybe_dropout(x, arch.dropout, is_training());
+    for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z, valid);
+    auto out = linear_any(x, final_layer);
+    return out.masked_fill(valid.logical_not().unsqueeze(-1), 0.0);
+}
+
+torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int64_t T) {
+    const int64_t B = z.size(0), D = arch.latent_dim;
+    TORCH_CHECK(T >= 1 && T <= arch.max_positions, "frames must be in 1..", arch.max_positions);
+    auto pe = positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);  // [1, T, D]
+    auto& first = seqTransDecoder->layer(0);
+    // Layer 0's self-attention block depends on the positional encoding only.
+    auto shared = first.norm1(pe + first.self_attn->forward(pe));
+    auto x = first.after_self_attention(shared.expand({B, T, D}), z);
+    for (size_t i = 1; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z);
+    return linear_any(x, final_layer);
+}
+
+void MotionDecoderImpl::set_bf16(bool on) {
+    for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) {
+        auto& l = seqTransDecoder->layer(i);
+        to_bf16(l.linear1, on);
+        to_bf16(l.linear2, on);
+    }
+    bf16 = on;
+}
+
+TemosNetImpl::TemosNetImpl(const TemosArch& a) : arch(a) {
+    textencoder = register_module("textencoder", TextEncoder(a));
+    motionencoder = register_module("motionencoder", MotionEncoder(a));
+    motiondecoder = register_module("motiondecoder", MotionDecoder(a));
+}
+
+}  // namespace tv::net

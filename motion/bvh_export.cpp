@@ -1,0 +1,142 @@
+// bvh_export.cpp: BVH writer for solved MMM rotations (see bvh_export.h).
+#include "motion/bvh_export.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <glm/mat3x3.hpp>
+
+#include "motion/error.h"
+#include "motion/export_frame.h"
+#include "motion/file_io.h"
+
+namespace tv {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+// Euler angles (degrees) with R = Rz(z) * Rx(x) * Ry(y), the BVH "Zrotation Xrotation Yrotation".
+// R[2][1] (row 2, column 1) = sin x; when cos x vanishes (gimbal lock) y is set to 0.
+glm::dvec3 zxy_degrees(const glm::quat& q) {
+    const glm::dmat3 m = glm::dmat3(glm::mat3_cast(q));
+    auto at = [&](int row, int col) { return m[col][row]; };  // glm is column-major
+    const double sx = std::clamp(at(2, 1), -1.0, 1.0);
+    const double x = std::asin(sx);
+    double y, z;
+    if (std::fabs(sx) < 1.0 - 1e-9) {
+        z = std::atan2(-at(0, 1), at(1, 1));
+        y = std::atan2(-at(2, 0), at(2, 2));
+    } else {
+        y = 0.0;
+        z = std::atan2(at(1, 0), at(0, 0));
+    }
+    return glm::dvec3(x, y, z) * kRadToDeg;
+}
+
+// The value of `angle` +- k * 360 closest to `previous`, so that curves do not jump by a turn.
+double unwrap(double angle, double previous) {
+    while (angle - previous > 180.0) angle -= 360.0;
+    while (angle - previous < -180.0) angle += 360.0;
+    return angle;
+}
+
+void append_offset(std::string& out, const std::string& indent, const glm::vec3& metres) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%sOFFSET %.6f %.6f %.6f\n", indent.c_str(), metres.x * kBvhUnitsPerMetre,
+                  metres.y * kBvhUnitsPerMetre, metres.z * kBvhUnitsPerMetre);
+    out += buf;
+}
+
+void append_joint(std::string& out, const RestSkeleton& rest, int joint, int depth) {
+    const std::string indent(static_cast<size_t>(2 * depth), ' ');
+    out += indent + (joint == kRoot ? "ROOT " : "JOINT ") + joint_display_name(joint) + "\n" + indent + "{\n";
+    const std::string inner = indent + "  ";
+    append_offset(out, inner, joint == kRoot ? glm::vec3(0.0f) : rest.offsets[joint]);
+    out += inner + (joint == kRoot ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                                   : "CHANNELS 3 Zrotation Xrotation Yrotation\n");
+    if (joint_is_leaf(joint)) {
+        // End Site half a bone further along the leaf's own bone direction.
+        out += inner + "End Site\n" + inner + "{\n";
+        append_offset(out, inner + "  ", 0.5f * rest.offsets[joint]);
+        out += inner + "}\n";
+    }
+    for (int c = 0; c < kNumJoints; ++c)
+        if (joint_parent(c) == joint) append_joint(out, rest, c, depth + 1);
+    out += indent + "}\n";
+}
+
+// Joints in the depth-first order of the HIERARCHY (the order of the channels in a frame line).
+void depth_first(int joint, std::vector<int>& order) {
+    order.push_back(joint);
+    for (int c = 0; c < kNumJoints; ++c)
+        if (joint_parent(c) == joint) depth_first(c, order);
+}
+
+}  // namespace
+
+std::string bvh_text(const RestSkeleton& rest, const SolvedMotion& solved) {
+    std::string out = "HIERARCHY\n";
+    append_joint(out, rest, kRoot, 0);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "MOTION\nFrames: %d\nFrame Time: %.8f\n", solved.frames, 1.0 / solved.fps);
+    out += buf;
+    std::vector<int> order;
+    depth_first(kRoot, order);
+    std::vector<glm::dvec3> previous(kNumJoints, glm::dvec3(0.0));
+    std::string line;
+    for (int t = 0; t < solved.frames; ++t) {
+        line.clear();
+        const glm::vec3 r = solved.root_translation[static_cast<size_t>(t)];
+        std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f", r.x * kBvhUnitsPerMetre, r.y * kBvhUnitsPerMetre, r.z * kBvhUnitsPerMetre);
+        line += buf;
+        for (int j : order) {
+            glm::dvec3 e = joint_is_leaf(j) ? glm::dvec3(0.0) : zxy_degrees(solved.rotation(t, j));
+            if (t > 0) {
+                e.z = unwrap(e.z, previous[j].z);
+                e.y = unwrap(e.y, previous[j].y);
+                e.x = unwrap(e.x, previous[j].x);
+            }
+            previous[j] = e;
+            std::snprintf(buf, sizeof buf, " %.6f %.6f %.6f", e.z, e.x, e.y);
+            line += buf;
+        }
+        out += line + "\n";
+    }
+    return out;
+}
+
+std::vector<std::string> bvh_output_paths(const std::string& path, size_t count) {
+    if (count <= 1) return {path};
+    const std::filesystem::path p(path);
+    std::vector<std::string> out;
+    for (size_t i = 0; i < count; ++i) {
+        std::filesystem::path q = p;
+        q.replace_filename(p.stem().string() + "_" + std::to_string(i) + p.extension().string());
+        out.push_back(q.string());
+    }
+    return out;
+}
+
+BvhExportReport export_bvh(const std::string& path, const std::vector<Motion>& motions, const BvhExportOptions& options) {
+    if (file_extension(path) != ".bvh") throw_input_error(path, 0, "a BVH export needs the .bvh extension");
+    const std::vector<std::string> paths = bvh_output_paths(path, motions.size());
+    for (const std::string& p : paths) check_output_path(p);
+    const std::vector<Motion> prepared = prepare_motions_for_export(motions, options.fps_out);
+    // Build every file first, so that bad input anywhere writes nothing.
+    BvhExportReport report;
+    std::vector<std::string> texts;
+    for (const Motion& m : prepared) {
+        const RestSkeleton rest = build_rest_skeleton({&m});
+        const SolvedMotion solved = solve_rotations(m, rest);
+        texts.push_back(bvh_text(rest, solved));
+        report.per_motion.push_back(compare_positions(m.joints, forward_kinematics(rest, solved)));
+        report.rest.push_back(rest);
+    }
+    for (size_t i = 0; i < paths.size(); ++i) write_file_atomically(paths[i], texts[i]);
+    report.files = paths;
+    return report;
+}
+
+}  // namespace tv

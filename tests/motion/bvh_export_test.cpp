@@ -1,0 +1,112 @@
+// Tests of the BVH export: the hierarchy, and a round trip through the project's own BVH reader
+// and its forward kinematics (motion/bvh.h), which must reproduce the exporter's FK positions.
+#include "motion/bvh_export.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "motion/bvh.h"
+#include "motion/error.h"
+#include "motion/export_frame.h"
+#include "motion/file_io.h"
+#include "tests/motion/synthetic_body.h"
+#include "tests/test_support.h"
+
+namespace tv {
+namespace {
+
+namespace fs = std::filesystem;
+
+// World positions (metres) of the 21 MMM joints read back from a BVH file by the importer's reader.
+std::vector<glm::vec3> read_back(const BvhMotion& bvh) {
+    const std::vector<glm::dvec3> world = bvh_world_positions(bvh);
+    std::vector<int> index(kNumJoints);
+    for (int j = 0; j < kNumJoints; ++j) {
+        index[j] = bvh.find_joint(joint_display_name(j));
+        EXPECT_GE(index[j], 0) << joint_display_name(j);
+    }
+    std::vector<glm::vec3> out(static_cast<size_t>(bvh.frames) * kNumJoints);
+    for (int t = 0; t < bvh.frames; ++t)
+        for (int j = 0; j < kNumJoints; ++j)
+            out[static_cast<size_t>(t) * kNumJoints + j] =
+                glm::vec3(world[static_cast<size_t>(t) * bvh.joints.size() + static_cast<size_t>(index[j])] / kBvhUnitsPerMetre);
+    return out;
+}
+
+TEST(BvhExport, HierarchyHasTheMmmJointsAndEndSites) {
+    const std::string dir = test::make_temp_dir("bvh_hierarchy");
+    export_bvh(dir + "/walk.bvh", {test::synthetic_walk(30)}, {});
+    const BvhMotion bvh = read_bvh(dir + "/walk.bvh");
+    EXPECT_EQ(bvh.joints.size(), static_cast<size_t>(kNumJoints + 5));
+    EXPECT_EQ(bvh.num_channels, 6 + 3 * (kNumJoints - 1));
+    EXPECT_EQ(bvh.frames, 30);
+    EXPECT_NEAR(bvh.frame_time, 0.08, 1e-8);
+    EXPECT_EQ(bvh.joints[0].name, "Pelvis");
+    EXPECT_EQ(bvh.joints[0].channels.size(), 6u);
+    int end_sites = 0;
+    for (const BvhJoint& j : bvh.joints) {
+        if (j.end_site) {
+            ++end_sites;
+            continue;
+        }
+        const int mmm = [&] {
+            for (int k = 0; k < kNumJoints; ++k)
+                if (j.name == joint_display_name(k)) return k;
+            return -1;
+        }();
+        ASSERT_GE(mmm, 0) << j.name;
+        if (mmm != kRoot) {
+            EXPECT_EQ(j.channels.size(), 3u);
+            EXPECT_EQ(bvh.joints[static_cast<size_t>(j.parent)].name, joint_display_name(joint_parent(mmm)));
+        }
+    }
+    EXPECT_EQ(end_sites, 5);
+}
+
+TEST(BvhExport, RoundTripThroughTheImportersReader) {
+    const std::string dir = test::make_temp_dir("bvh_round_trip");
+    Motion walk = test::synthetic_walk(50, 12.5f, 3.5f);  // turns more than 180 degrees
+    const BvhExportReport report = export_bvh(dir + "/walk.bvh", {walk}, {});
+    const BvhMotion bvh = read_bvh(dir + "/walk.bvh");
+    const std::vector<Motion> expected = prepare_motions_for_export({walk}, 0);
+    const FkError e = compare_positions(expected[0].joints, read_back(bvh));
+    // The synthetic body is rigid: the file reproduces the input to the printed precision.
+    EXPECT_LT(e.max, 1e-4);
+    EXPECT_NEAR(e.max, report.per_motion[0].max, 1e-4);
+    // Angles are unwrapped: no channel jumps by more than the motion does between two frames.
+    for (int t = 1; t < bvh.frames; ++t)
+        for (int c = 3; c < bvh.num_channels; ++c)
+            EXPECT_LT(std::fabs(bvh.frame_values(t)[c] - bvh.frame_values(t - 1)[c]), 60.0) << "channel " << c << " frame " << t;
+}
+
+TEST(BvhExport, ResampledAndSeveralMotions) {
+    const std::string dir = test::make_temp_dir("bvh_several");
+    const std::vector<Motion> motions = {test::synthetic_walk(25), test::synthetic_walk(40, 12.5f, -1.0f)};
+    const BvhExportReport report = export_bvh(dir + "/s.bvh", motions, {30});
+    ASSERT_EQ(report.files, (std::vector<std::string>{dir + "/s_0.bvh", dir + "/s_1.bvh"}));
+    EXPECT_FALSE(fs::exists(dir + "/s.bvh"));
+    for (size_t i = 0; i < 2; ++i) {
+        const BvhMotion bvh = read_bvh(report.files[i]);
+        EXPECT_NEAR(bvh.fps(), 30.0, 1e-4);
+        EXPECT_EQ(bvh.frames, static_cast<int>(std::floor((motions[i].frames() - 1) / 12.5 * 30 + 1e-6)) + 1);
+        const std::vector<Motion> expected = prepare_motions_for_export({motions[i]}, 30);
+        // Linear resampling shortens bones between original frames a little (see gltf tests).
+        EXPECT_LT(compare_positions(expected[0].joints, read_back(bvh)).max, 6e-3);
+    }
+}
+
+TEST(BvhExport, BadInputWritesNothing) {
+    const std::string dir = test::make_temp_dir("bvh_bad");
+    Motion nan = test::synthetic_walk(10);
+    nan.at(2, kBT).z = std::nanf("");
+    EXPECT_THROW(export_bvh(dir + "/a.bvh", {test::synthetic_walk(10), nan}, {}), InputError);
+    EXPECT_THROW(export_bvh(dir + "/a.bvh", {make_motion(0, 12.5f)}, {}), InputError);
+    EXPECT_THROW(export_bvh(dir + "/a.txt", {test::synthetic_walk(10)}, {}), InputError);
+    EXPECT_THROW(export_bvh(dir + "/no/such/dir/a.bvh", {test::synthetic_walk(10)}, {}), InputError);
+    EXPECT_TRUE(fs::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace tv

@@ -250,6 +250,7 @@ std::unique_ptr<Temos> Temos::load(const std::string& dir, const TemosParams& pa
     for (auto& b : impl->net->named_buffers())
         if (impl->bundle.weights.find(b.key())) copy_into(b.key(), b.value());
 
+    if (hooks.load_backbone_files) hooks.load_backbone_files(*impl->net->textencoder->text_model, impl->bundle);
     if (params.bf16_text_encoder) impl->net->textencoder->text_model->set_bf16(true);
     if (params.bf16_decoder) impl->net->motiondecoder->set_bf16(true);
     // The mapping is no longer needed: the weights live in the modules now.
@@ -389,7 +390,9 @@ std::vector<Motion> Temos::generate(const std::string& text, const GenerateOptio
     if (o.frames < 1 || o.frames > kTemosMaxFrames)
         throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
     EncodedText enc = impl_->encode_one(text);
-    auto latents = sample_latents(enc.latent, o);
+    SampleOptions so = o;
+    if (so.mean) so.samples = 1;  // z = mu: every sample would be the same motion
+    auto latents = sample_latents(enc.latent, so);
     auto motions = impl_->to_motions(impl_->decode_normalised(latents, o.frames), o.frames);
     for (size_t i = 0; i < motions.size(); ++i) {
         Motion& m = motions[i];

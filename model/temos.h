@@ -86,7 +86,7 @@ struct SampleOptions {
     int samples = 1;        // 1..1000
     long long seed = 0;     // manual_seed(seed), then eps = randn([samples, 256])
     double fact = 1.0;      // sigma multiplier
-    bool mean = false;      // z = mu (all samples identical; samples forced to 1 by generate())
+    bool mean = false;      // z = mu (generate() then returns ONE motion: all samples would be equal)
 };
 
 struct GenerateOptions : SampleOptions {

@@ -146,6 +146,9 @@ struct TextEncoderKindHooks {
     // Reads the kind's files from the bundle and returns the prompt -> tokens function (it must
     // throw InputError for an empty/invalid prompt and report unknown words in TextTokens).
     std::function<std::function<TextTokens(const std::string&)>(const ModelBundle&)> make_tokenizer;
+    // Optional: after the weights are loaded, fill backbone state kept outside weights.safetensors
+    // (e.g. the GloVe table of the bundle's own file).
+    std::function<void(TextBackboneImpl&, const ModelBundle&)> load_backbone_files;
 };
 // Registers (or replaces) a kind. Thread-safe.
 void register_text_encoder_kind(const std::string& kind, TextEncoderKindHooks hooks);

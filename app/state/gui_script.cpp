@@ -1,0 +1,98 @@
+// gui_script.cpp: see gui_script.h.
+#include "app/state/gui_script.h"
+
+#include <cctype>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "motion/error.h"
+
+namespace tv {
+
+namespace {
+
+enum class Arg { kNone, kText, kNumber, kOptionalNumber, kTwoNumbers, kWord };
+
+const std::map<std::string, Arg>& commands() {
+    static const std::map<std::string, Arg> k = {
+        {"size", Arg::kTwoNumbers},  {"prompt", Arg::kText},       {"samples", Arg::kNumber},
+        {"seed", Arg::kNumber},      {"fact", Arg::kNumber},       {"duration", Arg::kNumber},
+        {"mean", Arg::kWord},        {"generate", Arg::kNone},     {"wait", Arg::kOptionalNumber},
+        {"frames", Arg::kNumber},    {"frame", Arg::kNumber},      {"play", Arg::kNone},
+        {"pause", Arg::kNone},       {"interp_a", Arg::kText},     {"interp_b", Arg::kText},
+        {"interp_alpha", Arg::kNumber}, {"interp_strip", Arg::kNumber}, {"interp_sweep", Arg::kNumber}, {"layout", Arg::kWord},
+        {"camera", Arg::kWord},      {"expect_samples", Arg::kNumber}, {"screenshot", Arg::kText},
+        {"quit", Arg::kNone},
+    };
+    return k;
+}
+
+std::string trim(const std::string& s) {
+    size_t b = 0, e = s.size();
+    while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+    while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+    return s.substr(b, e - b);
+}
+
+bool is_number(const std::string& s) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    std::strtod(s.c_str(), &end);
+    return end && *end == '\0';
+}
+
+}  // namespace
+
+std::vector<GuiScriptCommand> parse_gui_script(const std::string& text, const std::string& path) {
+    std::vector<GuiScriptCommand> out;
+    std::istringstream in(text);
+    std::string raw;
+    int line = 0;
+    while (std::getline(in, raw)) {
+        ++line;
+        const std::string s = trim(raw);
+        if (s.empty() || s[0] == '#') continue;
+        const size_t sp = s.find_first_of(" \t");
+        GuiScriptCommand c;
+        c.name = s.substr(0, sp);
+        c.arg = sp == std::string::npos ? "" : trim(s.substr(sp));
+        c.line = line;
+        auto it = commands().find(c.name);
+        if (it == commands().end()) throw_input_error(path, line, "unknown command '" + c.name + "'");
+        switch (it->second) {
+            case Arg::kNone:
+                if (!c.arg.empty()) throw_input_error(path, line, "'" + c.name + "' takes no argument");
+                break;
+            case Arg::kText:
+            case Arg::kWord:
+                if (c.arg.empty()) throw_input_error(path, line, "'" + c.name + "' needs an argument");
+                break;
+            case Arg::kNumber:
+                if (!is_number(c.arg)) throw_input_error(path, line, "'" + c.name + "' needs a number, got '" + c.arg + "'");
+                break;
+            case Arg::kOptionalNumber:
+                if (!c.arg.empty() && !is_number(c.arg))
+                    throw_input_error(path, line, "'" + c.name + "' takes an optional number, got '" + c.arg + "'");
+                break;
+            case Arg::kTwoNumbers: {
+                std::istringstream a(c.arg);
+                std::string w, h, extra;
+                a >> w >> h >> extra;
+                if (!is_number(w) || !is_number(h) || !extra.empty() || std::atof(w.c_str()) < 64 || std::atof(h.c_str()) < 64)
+                    throw_input_error(path, line, "'size' needs two numbers W H of at least 64, got '" + c.arg + "'");
+                break;
+            }
+        }
+        if (c.name == "mean" && c.arg != "on" && c.arg != "off") throw_input_error(path, line, "'mean' takes on|off");
+        if (c.name == "layout" && c.arg != "overlay" && c.arg != "row") throw_input_error(path, line, "'layout' takes overlay|row");
+        if (c.name == "camera" && c.arg != "front" && c.arg != "side" && c.arg != "top" && c.arg != "auto" && c.arg != "follow")
+            throw_input_error(path, line, "'camera' takes front|side|top|auto|follow");
+        out.push_back(c);
+    }
+    return out;
+}
+
+double script_number(const GuiScriptCommand& c) { return std::atof(c.arg.c_str()); }
+
+}  // namespace tv

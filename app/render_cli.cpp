@@ -1,8 +1,287 @@
-// TEMPORARY scaffold: replaced by the work of issue 3.
-#include <stdexcept>
+// render_cli.cpp: --render FILE.png, --frames DIR, --video FILE.mp4 and --bench-render: headless
+// images of motions through the one SceneRenderer (renderer/), on an OSMesa context, so they work
+// with no X server and no DISPLAY.
+//
+// Every user mistake is caught before rendering (check_render_request: paths, camera, layout,
+// sizes; render_motions: frame/time range) and no partial image is ever left behind: PNGs go
+// through tv::write_file_atomically, the video through a temporary file renamed at the end.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
 #include "app/commands.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "renderer/headless_renderer.h"
+#include "renderer/scene.h"
+
 namespace tv {
-void check_render_request(const CliParams&) {}
-void render_motions(const std::vector<Motion>&, const CliParams&) { throw std::runtime_error("--render: not built yet (issue 3)"); }
-int run_bench_render(const CliParams&) { throw std::runtime_error("--bench-render: not built yet (issue 3)"); }
+namespace {
+
+// Images above this many pixels are refused up front: with supersampling off, the read-back
+// buffers alone take ~8 bytes per pixel, so 8192 x 8192 (67 M pixels) is about 0.5 GB.
+constexpr long long kMaxPixels = 8192LL * 8192LL;
+
+bool ffmpeg_available() {
+    return std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
+}
+
+bool is_directory(const std::string& path) {
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+std::string frame_file(const std::string& dir, int frame) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%05d.png", frame);
+    return (std::filesystem::path(dir) / name).string();
+}
+
+// The motion that defines the timeline: the longest visible one (frames are counted on it).
+int reference_motion(const Scene& scene) {
+    int best = 0;
+    for (size_t i = 0; i < scene.motions.size(); ++i)
+        if (scene.motions[i].duration_seconds() > scene.motions[best].duration_seconds()) best = static_cast<int>(i);
+    return best;
+}
+
+Scene build_scene(const std::vector<Motion>& motions, const CliParams& params) {
+    Scene scene;
+    for (const Motion& m : motions) {
+        scene.motions.push_back(prepare_scene_motion(m));
+        SceneMotion& s = scene.motions.back();
+        // A generated motion is named by its prompt; files by their stem.
+        if (!m.provenance.text.empty()) s.label = m.provenance.text;
+    }
+    assign_default_tints(scene);
+    // One file needs no name tag; several (or generated motions) do.
+    const bool generated = !motions.empty() && !motions.front().provenance.text.empty();
+    scene.options.labels = motions.size() > 1 || generated;
+    scene.options.layout = parse_scene_layout(params.layout);
+    scene.options.sequence = params.sequence;
+    return scene;
+}
+
+void log_verbose(const CliParams& params, const std::string& line) {
+    if (params.verbose) std::fprintf(stderr, "temos-viz: %s\n", line.c_str());
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void write_video(HeadlessRenderer& renderer, Scene& scene, const Camera& camera, const CliParams& params,
+                 const SceneMotion& ref, int supersample) {
+    // ffmpeg writes a temporary file next to the target, renamed only after it exited cleanly.
+    const std::filesystem::path target(params.video_path);
+    const std::string temp = (target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string())).string();
+    char command[4096];
+    // yuv420p needs even sizes: pad by one pixel when odd.
+    std::snprintf(command, sizeof(command),
+                  "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s %dx%d -framerate %.6g -i - "
+                  "-vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -c:v libx264 -pix_fmt yuv420p -movflags +faststart '%s'",
+                  params.width, params.height, static_cast<double>(ref.fps), temp.c_str());
+    FILE* pipe = ::popen(command, "w");
+    if (!pipe) throw std::runtime_error("--video: could not start ffmpeg");
+    bool ok = true;
+    for (int f = 0; f < ref.frames() && ok; ++f) {
+        scene.time = f / static_cast<double>(ref.fps);
+        const Image image = renderer.render(scene, camera, params.width, params.height, supersample);
+        ok = std::fwrite(image.rgb.data(), 1, image.rgb.size(), pipe) == image.rgb.size();
+    }
+    const int status = ::pclose(pipe);
+    if (!ok || status != 0) {
+        std::remove(temp.c_str());
+        throw std::runtime_error("--video: ffmpeg failed (exit status " + std::to_string(status) + ")");
+    }
+    if (std::rename(temp.c_str(), params.video_path.c_str()) != 0) {
+        std::remove(temp.c_str());
+        throw std::runtime_error("--video: could not rename the temporary video to " + params.video_path);
+    }
+}
+
+}  // namespace
+
+void check_render_request(const CliParams& params) {
+    if (static_cast<long long>(params.width) * params.height > kMaxPixels)
+        throw InputError("--size: " + std::to_string(params.width) + "x" + std::to_string(params.height) + " is too large");
+    parse_camera_spec(params.camera);
+    parse_scene_layout(params.layout);
+    if (params.sequence > 0 && params.render_path.empty())
+        throw InputError("--sequence: a sequence still needs --render FILE.png");
+    if (!params.render_path.empty()) {
+        if (file_extension(params.render_path) != ".png")
+            throw InputError("--render: expected a .png file, got '" + params.render_path + "'");
+        check_output_path(params.render_path);
+    }
+    if (!params.frames_dir.empty()) {
+        if (std::filesystem::exists(params.frames_dir) && !is_directory(params.frames_dir))
+            throw InputError("--frames: '" + params.frames_dir + "' exists and is not a directory");
+        if (!is_directory(params.frames_dir)) {
+            const std::filesystem::path parent = std::filesystem::absolute(params.frames_dir).parent_path();
+            if (!is_directory(parent.string()))
+                throw InputError("--frames: the parent directory of '" + params.frames_dir + "' does not exist");
+            if (::access(parent.c_str(), W_OK) != 0)
+                throw InputError("--frames: cannot create '" + params.frames_dir + "' (parent not writable)");
+        } else if (::access(params.frames_dir.c_str(), W_OK) != 0) {
+            throw InputError("--frames: directory '" + params.frames_dir + "' is not writable");
+        }
+    }
+    if (!params.video_path.empty()) {
+        check_output_path(params.video_path);
+        if (!ffmpeg_available())
+            throw InputError("--video: ffmpeg is not installed (not found on PATH); install it (apt-get install ffmpeg) or use --frames DIR for numbered PNGs");
+    }
+}
+
+void render_motions(const std::vector<Motion>& motions, const CliParams& params) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (motions.empty()) throw InputError("--render: no motion to render");
+    Scene scene = build_scene(motions, params);
+    const Camera camera = parse_camera_spec(params.camera);
+    const SceneMotion& ref = scene.motions[reference_motion(scene)];
+
+    // Which instant (for --render): validated before any GL work so a bad frame writes nothing.
+    int frame = (ref.frames() - 1) / 2;
+    if (params.frame >= 0) {
+        if (params.frame >= ref.frames())
+            throw InputError("--frame " + std::to_string(params.frame) + ": out of range, the motion has " +
+                             std::to_string(ref.frames()) + " frames (0.." + std::to_string(ref.frames() - 1) + ")");
+        frame = params.frame;
+    }
+    scene.time = frame / static_cast<double>(ref.fps);
+    if (params.time >= 0) {
+        if (params.time > ref.duration_seconds() + 1e-9)
+            throw InputError("--time " + std::to_string(params.time) + ": out of range, the motion lasts " +
+                             std::to_string(ref.duration_seconds()) + " s");
+        scene.time = params.time;
+    }
+
+    HeadlessRenderer renderer;
+    const int supersample = default_supersample(params.width, params.height);
+    log_verbose(params, "GL renderer: " + renderer.renderer_string() + " (backend osmesa)");
+    log_verbose(params, "camera " + params.camera + ", layout " + params.layout + ", " + std::to_string(params.width) +
+                            "x" + std::to_string(params.height) + ", supersampling " + std::to_string(supersample) + "x");
+
+    if (!params.render_path.empty()) {
+        const Image image = renderer.render(scene, camera, params.width, params.height, supersample);
+        write_png(params.render_path, image);
+        log_verbose(params, "wrote " + params.render_path + " (frame " + std::to_string(ref.frame_at(scene.time)) + ")");
+    }
+    if (!params.frames_dir.empty()) {
+        std::filesystem::create_directories(params.frames_dir);
+        for (int f = 0; f < ref.frames(); ++f) {
+            scene.time = f / static_cast<double>(ref.fps);
+            write_png(frame_file(params.frames_dir, f), renderer.render(scene, camera, params.width, params.height, supersample));
+        }
+        log_verbose(params, "wrote " + std::to_string(ref.frames()) + " frames to " + params.frames_dir);
+    }
+    if (!params.video_path.empty()) {
+        write_video(renderer, scene, camera, params, ref, supersample);
+        log_verbose(params, "wrote " + params.video_path);
+    }
+    log_verbose(params, "render time " + std::to_string(seconds_since(t0)) + " s");
+}
+
+}  // namespace tv
+
+// --bench-render ----------------------------------------------------------------------------------
+#include <algorithm>
+
+#include "motion/npy.h"
+#include "renderer/synthetic_motion.h"
+
+namespace tv {
+namespace {
+
+Scene bench_scene(int skeletons) {
+    Scene scene;
+    for (int i = 0; i < skeletons; ++i) {
+        SyntheticWalkParams p;
+        p.frames = 120;
+        p.phase = 0.9f * i;
+        p.turn_rate = 0.15f * (i - skeletons / 2);
+        p.speed = 800.0f + 60.0f * i;
+        Motion m = make_synthetic_walk(p);
+        m.label = "walker " + std::to_string(i + 1);
+        scene.motions.push_back(prepare_scene_motion(m));
+    }
+    assign_default_tints(scene);
+    scene.options.layout = skeletons > 1 ? SceneLayout::kRow : SceneLayout::kOverlay;
+    scene.options.labels = skeletons > 1;
+    return scene;
+}
+
+// Frames per second of the window's path (draw into a bound framebuffer, wait for the GPU).
+double measure_fps(HeadlessRenderer& renderer, Scene& scene, const Camera& camera, int width, int height,
+                   bool read_back, int supersample) {
+    const double duration = scene_duration(scene);
+    auto frame = [&](int i) {
+        scene.time = std::fmod(i / 12.5, duration);
+        if (read_back) renderer.render(scene, camera, width, height, supersample);
+        else renderer.render_only(scene, camera, width, height);
+    };
+    for (int i = 0; i < 5; ++i) frame(i);  // warm-up: shader JIT, buffer growth
+    const auto t0 = std::chrono::steady_clock::now();
+    int n = 0;
+    while (n < 30 || (seconds_since(t0) < 2.0 && n < 2000)) frame(n++);
+    return n / seconds_since(t0);
+}
+
+std::string self_executable() {
+    return std::filesystem::read_symlink("/proc/self/exe").string();
+}
+
+}  // namespace
+
+int run_bench_render(const CliParams& params) {
+    const int width = 960, height = 540;
+    HeadlessRenderer renderer;
+    std::printf("render benchmark (offscreen OSMesa)\n  GL renderer: %s\n  hardware threads: %u\n",
+                renderer.renderer_string().c_str(), std::max(1u, std::thread::hardware_concurrency()));
+    const Camera camera = parse_camera_spec(params.camera);
+    for (int skeletons : {1, 5}) {
+        Scene scene = bench_scene(skeletons);
+        const double fps = measure_fps(renderer, scene, camera, width, height, false, 1);
+        const double fps_png = measure_fps(renderer, scene, camera, width, height, true, default_supersample(width, height));
+        std::printf("  %d skeleton%s at %dx%d: %7.1f fps drawn (window path), %6.1f fps read back with %dx supersampling (snapshot path)\n",
+                    skeletons, skeletons > 1 ? "s" : " ", width, height, fps, fps_png, default_supersample(width, height));
+    }
+
+    // One snapshot process, start to PNG: the binary itself on a synthetic NPY motion.
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("temos-viz-bench-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    SyntheticWalkParams p;
+    p.fps = kKitFps;  // [T,21,3] .npy files are read as the official 100-fps sampling output
+    p.frames = 321;
+    write_npy_file((dir / "walk.npy").string(), motion_to_npy(make_synthetic_walk(p)), NpyDtype::kFloat32);
+    const std::string command = "'" + self_executable() + "' --headless --motion '" + (dir / "walk.npy").string() +
+                                "' --render '" + (dir / "walk.png").string() + "' >/dev/null 2>&1";
+    std::vector<double> times;
+    for (int run = 0; run < 5; ++run) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const int rc = std::system(command.c_str());
+        times.push_back(seconds_since(t0));
+        if (rc != 0) {
+            std::filesystem::remove_all(dir);
+            throw std::runtime_error("--bench-render: the snapshot process failed: " + command);
+        }
+    }
+    std::filesystem::remove_all(dir);
+    std::sort(times.begin(), times.end());
+    std::printf("  snapshot process (--headless --motion walk.npy --render walk.png, %dx%d): median %.3f s, min %.3f s over %zu runs\n",
+                width, height, times[times.size() / 2], times.front(), times.size());
+    std::printf("  goals: >= 60 fps with 5 skeletons, < 1 s per snapshot process\n");
+    return 0;
+}
+
 }  // namespace tv

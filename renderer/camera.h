@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
@@ -43,6 +44,13 @@ struct Camera {
     float elevation_deg = 18.0f;
     float distance = 4.0f;        // metres from eye to target
     glm::vec3 target{0.0f, 0.9f, 0.0f};
+    // kOrbit only: place the target at the centre of the scene on each resolve (what
+    // --camera orbit:AZ,EL,DIST asks for); panning clears it.
+    bool auto_target = false;
+    // kAuto only: choose the azimuth from the scene (preferred_azimuth_deg of resolve_camera: a
+    // 3/4 view across the direction of travel, so a walk spreads over the image as in the paper's
+    // figures); false keeps azimuth_deg. Orbiting with the mouse clears it.
+    bool auto_azimuth = true;
     float fov_y_deg = 35.0f;
     // Margin kept around framed bounds, as a fraction of the image (0.08 = 8 % on each side).
     float frame_margin = 0.08f;
@@ -61,19 +69,29 @@ glm::mat4 camera_view_matrix(const Camera& camera);
 // follow the distance so depth precision stays good at any zoom.
 glm::mat4 camera_projection_matrix(const Camera& camera, float aspect);
 
-// Sets target and distance so that `bounds` fits the image (aspect = width / height) seen from the
-// camera's azimuth and elevation, with camera.frame_margin around it. Exact for the 8 box corners.
+// Sets target and distance so that every point fits the image (aspect = width / height) seen from
+// the camera's azimuth and elevation, with camera.frame_margin around it, centred. Fitting the
+// points themselves (not their bounding box) keeps a diagonal walk from leaving empty floor.
+void frame_points(Camera& camera, const std::vector<glm::vec3>& points, float aspect);
+// The same for the 8 corners of a box.
 void frame_bounds(Camera& camera, const Bounds& bounds, float aspect);
 
+// What the automatic modes need to know about the scene (scene.h: camera_scene()).
+struct CameraScene {
+    std::vector<glm::vec3> points;      // every visible joint of every frame (what framing fits)
+    Bounds bounds;                      // their box
+    glm::vec3 current_root{0.0f};       // centroid of the visible roots now (what kFollow tracks)
+    float floor_y = 0.0f;               // the ground height
+    float preferred_azimuth_deg = 35.0f;  // kAuto with auto_azimuth
+};
+
 // Resolves a camera in one of the automatic modes for the current scene, once per frame:
-//   kAuto / kFront / kSide / kTop: presets set azimuth/elevation, then frame_bounds(whole_scene).
-//   kFollow: target = current root (at a fixed height above the floor), distance from the body
-//            size when it was never set (distance <= 0), azimuth/elevation unchanged.
-//   kOrbit: unchanged.
-// `whole_scene`: every visible pose of every frame; `current_root`: the centroid of the visible
-// roots at the current frame; `floor_y`: the ground height.
-Camera resolve_camera(const Camera& camera, const Bounds& whole_scene, const glm::vec3& current_root,
-                      float floor_y, float aspect);
+//   kAuto: azimuth from the scene when auto_azimuth, then frame_points(points).
+//   kFront / kSide / kTop: preset azimuth/elevation, then frame_points(points).
+//   kFollow: target = current root (at a fixed height above the floor); azimuth, elevation and
+//            distance unchanged (distance <= 0 is replaced by 4 m).
+//   kOrbit: unchanged, except the target at the centre of the bounds when auto_target.
+Camera resolve_camera(const Camera& camera, const CameraScene& scene, float aspect);
 
 // Mouse helpers for the window. Each switches an automatic mode to kOrbit where needed, so the
 // view does not jump back on the next frame (kFollow keeps following under orbit and zoom).

@@ -32,6 +32,8 @@ public:
     void bind();
     // Reads the colour buffer back (waits for the GPU), flipped to top-down rows.
     Image read();
+    // Blocks until all drawing into the target has finished (glFinish), for timings.
+    void finish();
 
 private:
     int width_, height_;

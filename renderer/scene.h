@@ -72,9 +72,9 @@ struct SceneStyle {
     glm::vec3 contact_planted{0.10f, 0.75f, 0.25f};    // foot on the ground and still: green
     glm::vec3 contact_sliding{0.95f, 0.10f, 0.60f};    // foot on the ground but moving: magenta
     glm::vec3 label{0.15f, 0.15f, 0.17f};
-    float bone_radius = 0.022f;   // metres
-    float joint_radius = 0.032f;
-    float trajectory_width = 0.025f;
+    float bone_radius = 0.026f;   // metres
+    float joint_radius = 0.036f;
+    float trajectory_width = 0.035f;
 };
 
 struct SceneOptions {
@@ -109,6 +109,14 @@ Bounds scene_bounds(const Scene& scene);
 float scene_floor(const Scene& scene);
 // Centroid of the visible roots at scene.time, offsets applied (what kFollow looks at).
 glm::vec3 scene_current_root(const Scene& scene);
+// The azimuth (degrees, camera.h convention) of the automatic 3/4 view: 60 degrees off the main
+// direction of travel of the visible roots (so the path spreads across the image), or, for a
+// motion that stays in place, 35 degrees off the direction the first visible body faces.
+float scene_preferred_azimuth(const Scene& scene);
+// Everything resolve_camera needs: the points to frame (every visible joint of every frame, offsets
+// applied; long motions subsampled to at most ~6000 points), their bounds, the current root, the
+// floor and the preferred azimuth.
+CameraScene camera_scene(const Scene& scene);
 // Longest visible duration in seconds.
 double scene_duration(const Scene& scene);
 // K frame indices evenly spaced over [0, frames-1], first and last included (K >= 2).

@@ -41,6 +41,10 @@ public:
     // ImGui pass can follow directly.
     Camera render(const Scene& scene, const Camera& camera, int width, int height);
 
+    // Device pixels per logical pixel (2 for a 2x supersampled snapshot or a HiDPI window): grid
+    // line widths scale with it so the image looks the same at any resolution. Default 1.
+    void set_pixel_ratio(float ratio);
+
     // The camera render() would use, without drawing (for the GUI and tests).
     static Camera resolved_camera(const Scene& scene, const Camera& camera, int width, int height);
 

@@ -1,0 +1,208 @@
+// scene.cpp: preparing motions for display, default tints, layout and the scene queries the
+// camera needs (see scene.h). No GL.
+#include "renderer/scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
+#include "motion/display_transform.h"
+#include "motion/error.h"
+
+namespace tv {
+
+SceneLayout parse_scene_layout(const std::string& text) {
+    if (text == "overlay") return SceneLayout::kOverlay;
+    if (text == "row") return SceneLayout::kRow;
+    throw InputError("--layout: expected overlay or row, got '" + text + "'");
+}
+
+int SceneMotion::frame_at(double seconds) const {
+    const int n = frames();
+    if (n <= 0) return 0;
+    // floor(x + 0.5) rather than lround: frame N given as N / fps must map back to N exactly.
+    const double f = std::floor(std::max(0.0, seconds) * fps + 0.5);
+    return static_cast<int>(std::min<double>(f, n - 1));
+}
+
+SceneMotion prepare_scene_motion(const Motion& motion) {
+    if (motion.frames() <= 0) throw InputError("motion '" + motion.label + "': no frames to render");
+    SceneMotion m;
+    m.joints = motion_to_display(motion);
+    m.feet = foot_states(motion);
+    m.fps = motion.fps;
+    m.label = motion.label;
+    for (const glm::vec3& p : m.joints) m.bounds.add(p);
+    float floor_y = 1e30f;
+    for (int f = 0; f < m.frames(); ++f)
+        for (int j : kFootJoints) floor_y = std::min(floor_y, m.at(f, j).y);
+    m.floor_y = floor_y;
+    return m;
+}
+
+glm::vec3 palette_color(int index) {
+    // Distinct, print-friendly hues that read well on the light grey stage.
+    static const glm::vec3 kPalette[] = {
+        {0.12f, 0.40f, 0.85f},  // blue
+        {0.90f, 0.35f, 0.05f},  // orange
+        {0.15f, 0.62f, 0.25f},  // green
+        {0.70f, 0.15f, 0.65f},  // purple
+        {0.85f, 0.10f, 0.15f},  // red
+        {0.05f, 0.60f, 0.65f},  // teal
+        {0.55f, 0.40f, 0.15f},  // brown
+        {0.45f, 0.45f, 0.50f},  // grey
+    };
+    const int n = static_cast<int>(sizeof(kPalette) / sizeof(kPalette[0]));
+    return kPalette[((index % n) + n) % n];
+}
+
+void assign_default_tints(Scene& scene) {
+    const bool several = scene.motions.size() > 1;
+    for (size_t i = 0; i < scene.motions.size(); ++i) {
+        scene.motions[i].tint = palette_color(static_cast<int>(i));
+        scene.motions[i].tint_strength = several ? 0.55f : 0.0f;
+    }
+}
+
+std::vector<glm::vec3> layout_offsets(const Scene& scene) {
+    std::vector<glm::vec3> offsets(scene.motions.size(), glm::vec3(0.0f));
+    if (scene.options.layout != SceneLayout::kRow) return offsets;
+    const float gap = std::max(0.0f, scene.options.row_gap);
+    // Widths of the visible motions along X; slots are laid out left to right and the row is
+    // centred on x = 0.
+    float total = 0.0f;
+    int visible = 0;
+    for (const SceneMotion& m : scene.motions)
+        if (m.visible && !m.bounds.empty()) {
+            total += m.bounds.size().x;
+            ++visible;
+        }
+    if (visible == 0) return offsets;
+    total += gap * (visible - 1);
+    float cursor = -0.5f * total;
+    for (size_t i = 0; i < scene.motions.size(); ++i) {
+        const SceneMotion& m = scene.motions[i];
+        if (!m.visible || m.bounds.empty()) continue;
+        const float width = m.bounds.size().x;
+        // Each motion keeps its own Z (forward progress stays comparable); only X moves.
+        offsets[i] = glm::vec3(cursor - m.bounds.min.x, 0.0f, 0.0f);
+        cursor += width + gap;
+    }
+    return offsets;
+}
+
+Bounds scene_bounds(const Scene& scene) {
+    const std::vector<glm::vec3> offsets = layout_offsets(scene);
+    Bounds b;
+    for (size_t i = 0; i < scene.motions.size(); ++i) {
+        const SceneMotion& m = scene.motions[i];
+        if (!m.visible || m.bounds.empty()) continue;
+        b.add(m.bounds.min + offsets[i]);
+        b.add(m.bounds.max + offsets[i]);
+    }
+    return b;
+}
+
+float scene_floor(const Scene& scene) {
+    float floor_y = 1e30f;
+    for (const SceneMotion& m : scene.motions)
+        if (m.visible && m.frames() > 0) floor_y = std::min(floor_y, m.floor_y);
+    return floor_y > 1e29f ? 0.0f : floor_y;
+}
+
+glm::vec3 scene_current_root(const Scene& scene) {
+    const std::vector<glm::vec3> offsets = layout_offsets(scene);
+    glm::vec3 sum(0.0f);
+    int n = 0;
+    for (size_t i = 0; i < scene.motions.size(); ++i) {
+        const SceneMotion& m = scene.motions[i];
+        if (!m.visible || m.frames() == 0) continue;
+        sum += m.at(m.frame_at(scene.time), kRoot) + offsets[i];
+        ++n;
+    }
+    return n > 0 ? sum / static_cast<float>(n) : glm::vec3(0.0f);
+}
+
+float scene_preferred_azimuth(const Scene& scene) {
+    constexpr float kDeg = 180.0f / 3.14159265358979f;
+    // Main direction of travel: the principal axis of all visible root positions on the floor
+    // (robust to paths that curve or come back), signed by the first-to-last displacement.
+    glm::vec2 mean(0.0f);
+    int n = 0;
+    for (const SceneMotion& m : scene.motions)
+        if (m.visible)
+            for (int f = 0; f < m.frames(); ++f) {
+                mean += glm::vec2(m.at(f, kRoot).x, m.at(f, kRoot).z);
+                ++n;
+            }
+    if (n == 0) return 35.0f;
+    mean /= static_cast<float>(n);
+    float sxx = 0, sxz = 0, szz = 0;
+    glm::vec2 displacement(0.0f);
+    const SceneMotion* first = nullptr;
+    for (const SceneMotion& m : scene.motions) {
+        if (!m.visible || m.frames() == 0) continue;
+        if (!first) first = &m;
+        displacement += glm::vec2(m.at(m.frames() - 1, kRoot).x - m.at(0, kRoot).x, m.at(m.frames() - 1, kRoot).z - m.at(0, kRoot).z);
+        for (int f = 0; f < m.frames(); ++f) {
+            const glm::vec2 d = glm::vec2(m.at(f, kRoot).x, m.at(f, kRoot).z) - mean;
+            sxx += d.x * d.x;
+            sxz += d.x * d.y;
+            szz += d.y * d.y;
+        }
+    }
+    const float spread = std::sqrt((sxx + szz) / n);  // metres
+    if (spread > 0.15f) {
+        // Principal axis of the 2x2 covariance.
+        const float angle = 0.5f * std::atan2(2.0f * sxz, sxx - szz);
+        glm::vec2 axis(std::cos(angle), std::sin(angle));  // (x, z)
+        if (glm::dot(axis, displacement) < 0.0f) axis = -axis;
+        return std::atan2(axis.x, axis.y) * kDeg + 60.0f;
+    }
+    // In place: face the body. Forward = up x (right hip - left hip) in the display frame.
+    const glm::vec3 hips = first->at(0, kRH) - first->at(0, kLH);
+    const glm::vec3 forward(-hips.z, 0.0f, hips.x);
+    if (glm::length(forward) < 1e-6f) return 35.0f;
+    return std::atan2(forward.x, forward.z) * kDeg + 35.0f;
+}
+
+CameraScene camera_scene(const Scene& scene) {
+    CameraScene c;
+    const std::vector<glm::vec3> offsets = layout_offsets(scene);
+    size_t total = 0;
+    for (const SceneMotion& m : scene.motions)
+        if (m.visible) total += m.frames();
+    const int step = static_cast<int>(std::max<size_t>(1, (total + 299) / 300));  // <= ~300 poses
+    for (size_t i = 0; i < scene.motions.size(); ++i) {
+        const SceneMotion& m = scene.motions[i];
+        if (!m.visible || m.frames() == 0) continue;
+        for (int f = 0; f < m.frames(); f += step)
+            for (int j = 0; j < kNumJoints; ++j) c.points.push_back(m.at(f, j) + offsets[i]);
+        for (int j = 0; j < kNumJoints; ++j) c.points.push_back(m.at(m.frames() - 1, j) + offsets[i]);
+    }
+    for (const glm::vec3& p : c.points) c.bounds.add(p);
+    c.current_root = scene_current_root(scene);
+    c.floor_y = scene_floor(scene);
+    c.preferred_azimuth_deg = scene_preferred_azimuth(scene);
+    return c;
+}
+
+double scene_duration(const Scene& scene) {
+    double d = 0.0;
+    for (const SceneMotion& m : scene.motions)
+        if (m.visible) d = std::max(d, m.duration_seconds());
+    return d;
+}
+
+std::vector<int> sequence_frames(int frames, int k) {
+    std::vector<int> out;
+    if (frames <= 0 || k <= 0) return out;
+    if (k == 1 || frames == 1) return {frames - 1};
+    for (int i = 0; i < k; ++i)
+        out.push_back(static_cast<int>(std::floor(static_cast<double>(i) * (frames - 1) / (k - 1) + 0.5)));
+    return out;
+}
+
+}  // namespace tv

@@ -1,0 +1,420 @@
+// dataset.cpp: building, caching and loading the Bandai Namco training set (see dataset.h).
+#include "model/dataset.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "model/sentences.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "motion/import.h"
+
+namespace fs = std::filesystem;
+
+namespace tv {
+namespace {
+
+constexpr char kCacheMagic[] = "TVDSET1\n";  // 8 bytes
+constexpr int kCacheVersion = 1;
+
+std::vector<std::string> read_label_file(const std::string& path) {
+    std::istringstream in(read_file(path));
+    std::vector<std::string> labels;
+    std::string line;
+    while (std::getline(in, line)) {
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        if (!line.empty()) labels.push_back(strip_dataset_prefix(line));
+    }
+    if (labels.empty()) throw_input_error(path, 0, "no labels");
+    return labels;
+}
+
+struct ClipSource {
+    std::string bvh;
+    std::string stem;
+    int dataset = 0;
+    std::string content, style;
+    int take = 0;
+};
+
+int dataset_number(const std::string& folder) {
+    const std::string name = fs::path(folder).lexically_normal().filename().string().empty()
+                                 ? fs::path(folder).lexically_normal().parent_path().filename().string()
+                                 : fs::path(folder).lexically_normal().filename().string();
+    const size_t dash = name.find_last_of('-');
+    if (dash != std::string::npos) {
+        try {
+            return std::stoi(name.substr(dash + 1));
+        } catch (...) {
+        }
+    }
+    return 0;
+}
+
+std::vector<ClipSource> list_sources(const std::string& folder) {
+    const auto contents = read_label_file((fs::path(folder) / "cfg" / "content_label.txt").string());
+    const auto styles = read_label_file((fs::path(folder) / "cfg" / "style_label.txt").string());
+    const fs::path data = fs::path(folder) / "data";
+    if (!fs::is_directory(data)) throw_input_error(data.string(), 0, "not a directory (expected the Bandai data/ folder)");
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(data))
+        if (e.path().extension() == ".bvh") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw_input_error(data.string(), 0, "no .bvh files");
+    const int number = dataset_number(folder);
+    std::vector<ClipSource> out;
+    for (const auto& f : files) {
+        ClipSource s;
+        s.bvh = f;
+        s.stem = fs::path(f).stem().string();
+        s.dataset = number;
+        const std::string json_path = fs::path(f).replace_extension(".json").string();
+        nlohmann::json j;
+        try {
+            j = nlohmann::json::parse(read_file(json_path));
+        } catch (const nlohmann::json::exception& e) {
+            throw_input_error(json_path, 0, std::string("invalid JSON: ") + e.what());
+        }
+        if (!j.contains("content") || !j.contains("style") || !j["content"].is_number_integer() ||
+            !j["style"].is_number_integer())
+            throw_input_error(json_path, 0, "expected {\"content\": int, \"style\": int}");
+        const int ci = j["content"].get<int>(), si = j["style"].get<int>();
+        if (ci < 0 || ci >= static_cast<int>(contents.size()))
+            throw_input_error(json_path, 0, "content index " + std::to_string(ci) + " outside cfg/content_label.txt");
+        if (si < 0 || si >= static_cast<int>(styles.size()))
+            throw_input_error(json_path, 0, "style index " + std::to_string(si) + " outside cfg/style_label.txt");
+        s.content = contents[ci];
+        s.style = styles[si];
+        const size_t u = s.stem.find_last_of('_');
+        try {
+            s.take = u == std::string::npos ? 0 : std::stoi(s.stem.substr(u + 1));
+        } catch (...) {
+            s.take = 0;
+        }
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+Features slice_features(const Features& f, int start, int count) {
+    Features out = make_features(count);
+    std::copy(f.values.begin() + static_cast<size_t>(start) * kNumFeatures,
+              f.values.begin() + static_cast<size_t>(start + count) * kNumFeatures, out.values.begin());
+    return out;
+}
+
+}  // namespace
+
+const char* split_name(Split split) {
+    switch (split) {
+        case Split::kTrain: return "train";
+        case Split::kVal: return "val";
+        case Split::kTest: return "test";
+    }
+    return "?";
+}
+
+Split parse_split(const std::string& name, const std::string& flag) {
+    if (name == "train") return Split::kTrain;
+    if (name == "val") return Split::kVal;
+    if (name == "test") return Split::kTest;
+    throw InputError(flag + ": expected train, val or test, got '" + name + "'");
+}
+
+uint64_t fnv1a64(const std::string& text) {
+    uint64_t h = 1469598103934665603ull;
+    for (const unsigned char c : text) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+Split split_for_rank(int rank) {
+    if (rank % 10 == 3) return Split::kTest;
+    if (rank % 10 == 7) return Split::kVal;
+    return Split::kTrain;
+}
+
+std::vector<std::string> MotionDataset::contents() const {
+    std::set<std::string> s;
+    for (const auto& c : clips) {
+        s.insert(c.content);
+        s.insert(mirror_content(c.content));
+    }
+    return {s.begin(), s.end()};
+}
+
+std::vector<int> MotionDataset::split_indices(Split split) const {
+    std::vector<int> out;
+    for (size_t i = 0; i < clips.size(); ++i)
+        if (clips[i].split == split) out.push_back(static_cast<int>(i));
+    return out;
+}
+
+long long MotionDataset::total_frames(Split split) const {
+    long long n = 0;
+    for (const auto& c : clips)
+        if (c.split == split) n += c.features.frames;
+    return n;
+}
+
+std::vector<std::string> find_bandai_folders(const std::string& data) {
+    const auto is_bandai = [](const fs::path& p) { return fs::is_regular_file(p / "cfg" / "content_label.txt"); };
+    if (!fs::exists(data)) throw InputError("--data: '" + data + "' does not exist");
+    if (is_bandai(data)) return {data};
+    std::vector<std::string> out;
+    if (fs::is_directory(data))
+        for (const auto& e : fs::directory_iterator(data))
+            if (e.is_directory() && is_bandai(e.path())) out.push_back(e.path().string());
+    std::sort(out.begin(), out.end());
+    if (out.empty())
+        throw InputError("--data: '" + data +
+                         "' is neither a Bandai-Namco-Research-Motiondataset folder (with cfg/content_label.txt) "
+                         "nor a folder containing some");
+    return out;
+}
+
+MotionDataset build_dataset(const std::vector<std::string>& folders, const DatasetBuildOptions& options) {
+    std::vector<ClipSource> sources;
+    for (const auto& f : folders) {
+        auto s = list_sources(f);
+        sources.insert(sources.end(), s.begin(), s.end());
+    }
+    // Split assignment: rank by hash within (dataset, content).
+    std::map<std::pair<int, std::string>, std::vector<int>> by_content;
+    for (size_t i = 0; i < sources.size(); ++i) by_content[{sources[i].dataset, sources[i].content}].push_back(int(i));
+    std::vector<Split> split(sources.size(), Split::kTrain);
+    for (auto& [key, idx] : by_content) {
+        std::sort(idx.begin(), idx.end(), [&](int a, int b) {
+            const uint64_t ha = fnv1a64(sources[a].stem), hb = fnv1a64(sources[b].stem);
+            return ha != hb ? ha < hb : sources[a].stem < sources[b].stem;
+        });
+        for (size_t r = 0; r < idx.size(); ++r) split[idx[r]] = split_for_rank(static_cast<int>(r));
+    }
+
+    // Import + features, in parallel (each file is independent).
+    std::vector<std::vector<DatasetClip>> per_file(sources.size());
+    std::atomic<int> next{0}, done{0};
+    std::mutex mutex;
+    std::string first_error;
+    const auto worker = [&] {
+        for (;;) {
+            const int i = next++;
+            if (i >= static_cast<int>(sources.size())) return;
+            try {
+                const ClipSource& s = sources[i];
+                Motion m = load_motion_file(s.bvh);
+                const Features f = motion_to_features(m);
+                const Features fm = motion_to_features(mirror_motion(m));
+                const int T = f.frames;
+                std::vector<DatasetClip> clips;
+                if (T >= options.min_frames) {
+                    const int windows = (T + options.max_frames - 1) / options.max_frames;
+                    for (int w = 0; w < windows; ++w) {
+                        // Equal windows, so none falls under min_frames.
+                        const int start = static_cast<int>(static_cast<long long>(T) * w / windows);
+                        const int end = static_cast<int>(static_cast<long long>(T) * (w + 1) / windows);
+                        if (end - start < options.min_frames) continue;
+                        DatasetClip c;
+                        c.name = windows > 1 ? s.stem + "#" + std::to_string(w) : s.stem;
+                        c.dataset = s.dataset;
+                        c.content = s.content;
+                        c.style = s.style;
+                        c.take = s.take;
+                        c.split = split[i];
+                        // Features of a window are recomputed from its joints so each window starts
+                        // at the origin with its own floor, as a clip of that length would.
+                        if (windows > 1) {
+                            Motion part = make_motion(end - start, m.fps);
+                            std::copy(m.joints.begin() + static_cast<size_t>(start) * kNumJoints,
+                                      m.joints.begin() + static_cast<size_t>(end) * kNumJoints, part.joints.begin());
+                            c.features = motion_to_features(part);
+                            c.mirrored = motion_to_features(mirror_motion(part));
+                        } else {
+                            c.features = f;
+                            c.mirrored = fm;
+                        }
+                        clips.push_back(std::move(c));
+                    }
+                }
+                per_file[i] = std::move(clips);
+            } catch (const std::exception& e) {
+                std::lock_guard<std::mutex> lock(mutex);
+                if (first_error.empty()) first_error = e.what();
+                next = static_cast<int>(sources.size());
+                return;
+            }
+            const int d = ++done;
+            if (options.progress) {
+                std::lock_guard<std::mutex> lock(mutex);
+                options.progress(d, static_cast<int>(sources.size()));
+            }
+        }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 0; t < std::max(1, options.threads); ++t) threads.emplace_back(worker);
+    for (auto& t : threads) t.join();
+    if (!first_error.empty()) throw InputError(first_error);
+
+    MotionDataset ds;
+    ds.sources = folders;
+    ds.signature = dataset_source_signature(folders);
+    for (auto& v : per_file)
+        for (auto& c : v) ds.clips.push_back(std::move(c));
+    std::vector<Features> train;
+    for (const auto& c : ds.clips)
+        if (c.split == Split::kTrain) {
+            train.push_back(c.features);
+            train.push_back(c.mirrored);
+        }
+    if (train.empty()) throw InputError("--data: no training clips of 10 frames or more");
+    ds.stats = compute_feature_stats(train);
+    return ds;
+}
+
+std::string dataset_source_signature(const std::vector<std::string>& folders) {
+    uint64_t h = fnv1a64("v" + std::to_string(kCacheVersion));
+    long long files = 0, bytes = 0;
+    for (const auto& folder : folders) {
+        std::vector<std::pair<std::string, uintmax_t>> entries;
+        const fs::path data = fs::path(folder) / "data";
+        if (!fs::is_directory(data)) continue;
+        for (const auto& e : fs::directory_iterator(data))
+            if (e.path().extension() == ".bvh" || e.path().extension() == ".json")
+                entries.emplace_back(e.path().filename().string(), e.file_size());
+        std::sort(entries.begin(), entries.end());
+        for (const auto& [name, size] : entries) {
+            h ^= fnv1a64(name + ":" + std::to_string(size));
+            h *= 1099511628211ull;
+            ++files;
+            bytes += static_cast<long long>(size);
+        }
+    }
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "%016llx-%lld-%lld", static_cast<unsigned long long>(h), files, bytes);
+    return buf;
+}
+
+void save_dataset_cache(const MotionDataset& ds, const std::string& path) {
+    nlohmann::json header;
+    header["version"] = kCacheVersion;
+    header["sources"] = ds.sources;
+    header["signature"] = ds.signature.empty() ? dataset_source_signature(ds.sources) : ds.signature;
+    header["mean"] = std::vector<float>(ds.stats.mean.begin(), ds.stats.mean.end());
+    header["std"] = std::vector<float>(ds.stats.std.begin(), ds.stats.std.end());
+    nlohmann::json clips = nlohmann::json::array();
+    for (const auto& c : ds.clips)
+        clips.push_back({{"name", c.name}, {"dataset", c.dataset}, {"content", c.content}, {"style", c.style},
+                         {"take", c.take}, {"split", split_name(c.split)}, {"frames", c.features.frames}});
+    header["clips"] = clips;
+    const std::string h = header.dump();
+    std::string bytes(kCacheMagic, 8);
+    const uint64_t n = h.size();
+    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>((n >> (8 * i)) & 0xff));
+    bytes += h;
+    for (const auto& c : ds.clips) {
+        bytes.append(reinterpret_cast<const char*>(c.features.values.data()), c.features.values.size() * sizeof(float));
+        bytes.append(reinterpret_cast<const char*>(c.mirrored.values.data()), c.mirrored.values.size() * sizeof(float));
+    }
+    write_file_atomically(path, bytes);
+}
+
+MotionDataset load_dataset_cache(const std::string& path) {
+    const std::string bytes = read_file(path);
+    if (bytes.size() < 16 || bytes.compare(0, 8, kCacheMagic) != 0) throw_input_error(path, 0, "not a temos-viz dataset cache");
+    uint64_t n = 0;
+    for (int i = 0; i < 8; ++i) n |= static_cast<uint64_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+    if (n > bytes.size() - 16) throw_input_error(path, 0, "truncated header");
+    nlohmann::json header;
+    try {
+        header = nlohmann::json::parse(bytes.substr(16, n));
+    } catch (const nlohmann::json::exception& e) {
+        throw_input_error(path, 0, std::string("corrupt header: ") + e.what());
+    }
+    MotionDataset ds;
+    try {
+        if (header.at("version").get<int>() != kCacheVersion) throw_input_error(path, 0, "cache version differs");
+        ds.sources = header.at("sources").get<std::vector<std::string>>();
+        ds.signature = header.at("signature").get<std::string>();
+        const auto mean = header.at("mean").get<std::vector<float>>();
+        const auto sd = header.at("std").get<std::vector<float>>();
+        if (mean.size() != kNumFeatures || sd.size() != kNumFeatures) throw_input_error(path, 0, "bad statistics");
+        std::copy(mean.begin(), mean.end(), ds.stats.mean.begin());
+        std::copy(sd.begin(), sd.end(), ds.stats.std.begin());
+        size_t offset = 16 + n;
+        for (const auto& jc : header.at("clips")) {
+            DatasetClip c;
+            c.name = jc.at("name").get<std::string>();
+            c.dataset = jc.at("dataset").get<int>();
+            c.content = jc.at("content").get<std::string>();
+            c.style = jc.at("style").get<std::string>();
+            c.take = jc.at("take").get<int>();
+            c.split = parse_split(jc.at("split").get<std::string>(), path);
+            const int T = jc.at("frames").get<int>();
+            const size_t count = static_cast<size_t>(T) * kNumFeatures * sizeof(float);
+            if (T <= 0 || offset + 2 * count > bytes.size()) throw_input_error(path, 0, "truncated data at clip " + c.name);
+            c.features = make_features(T);
+            c.mirrored = make_features(T);
+            std::memcpy(c.features.values.data(), bytes.data() + offset, count);
+            std::memcpy(c.mirrored.values.data(), bytes.data() + offset + count, count);
+            offset += 2 * count;
+            ds.clips.push_back(std::move(c));
+        }
+        if (offset != bytes.size()) throw_input_error(path, 0, "trailing bytes after the last clip");
+    } catch (const nlohmann::json::exception& e) {
+        throw_input_error(path, 0, std::string("corrupt header: ") + e.what());
+    }
+    return ds;
+}
+
+MotionDataset load_or_build_dataset(const std::string& data, const std::string& cache_path,
+                                    const DatasetBuildOptions& options,
+                                    const std::function<void(const std::string&)>& log) {
+    const auto folders = find_bandai_folders(data);
+    const std::string cache = cache_path.empty() ? (fs::path(data) / ".temos-viz-dataset.bin").string() : cache_path;
+    const std::string signature = dataset_source_signature(folders);
+    if (fs::is_regular_file(cache)) {
+        try {
+            MotionDataset ds = load_dataset_cache(cache);
+            if (ds.sources == folders && ds.signature == signature) {
+                if (log) log("dataset: loaded cache " + cache);
+                return ds;
+            }
+            if (log) log("dataset: cache " + cache + " is stale; rebuilding");
+        } catch (const std::exception& e) {
+            if (log) log(std::string("dataset: ignoring unreadable cache (") + e.what() + ")");
+        }
+    }
+    DatasetBuildOptions opts = options;
+    int last_pct = -1;
+    if (!opts.progress && log)
+        opts.progress = [&](int done, int total) {
+            const int pct = 100 * done / total;
+            if (pct / 10 != last_pct / 10 || done == total) {
+                last_pct = pct;
+                log("dataset: imported " + std::to_string(done) + "/" + std::to_string(total) + " files");
+            }
+        };
+    MotionDataset ds = build_dataset(folders, opts);
+    try {
+        save_dataset_cache(ds, cache);
+        if (log) log("dataset: wrote cache " + cache);
+    } catch (const std::exception& e) {
+        if (log) log(std::string("dataset: warning: could not write the cache: ") + e.what());
+    }
+    return ds;
+}
+
+}  // namespace tv

@@ -1,0 +1,101 @@
+// dataset.h: the training set built from the Bandai Namco Research Motion Dataset (torch-free).
+//
+// Used by `temos-viz train` and `temos-viz eval` (app/train_cli.cpp), the trainer and the action
+// recogniser (model/train.h, model/recognizer.h), and their tests.
+//
+// Pipeline: Bandai-Namco-Research-Motiondataset-N/data/*.bvh (30 fps, cm) -> tv::load_motion_file
+// (retargeted onto the MMM 21 joints, TEMOS frame, 12.5 fps) -> TEMOS rifke features (unnormalised)
+// of the clip and of its left/right mirror (tv::mirror_motion) -> mean/std over the TRAIN split
+// (originals and mirrors pooled, since training sees both) -> one binary cache file, so that a
+// training run starts in seconds instead of re-reading 500 MB of BVH.
+//
+// Labels: each clip's JSON {"content": i, "style": j} indexes cfg/content_label.txt and
+// cfg/style_label.txt; the "dataset-N_" prefix is dropped, so "walk" and "run" of both datasets share
+// one content label. The take number is the file name's trailing "_NNN".
+//
+// Split rule (deterministic, stratified, documented in the model card): a group is one take, i.e. one
+// (dataset, content, style, take) BVH file together with its mirror. Within each (dataset, content),
+// groups are ordered by the 64-bit FNV-1a hash of their file stem; the group of rank r goes to TEST
+// when r % 10 == 3, to VAL when r % 10 == 7, else to TRAIN. So about 80/10/10 per content, every
+// content with at least one clip has a training clip, and the assignment of a file never depends on
+// which other files are present in other contents.
+//
+// Lengths: clips shorter than 10 frames (12.5 fps) are dropped; clips longer than 500 frames are cut
+// into consecutive windows of at most 500 frames (each window >= 10 frames), as TEMOS trains on 10..500.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "motion/features.h"
+
+namespace tv {
+
+enum class Split { kTrain = 0, kVal = 1, kTest = 2 };
+const char* split_name(Split split);
+// "train" / "val" / "test"; throws InputError naming `flag` otherwise.
+Split parse_split(const std::string& name, const std::string& flag = "--split");
+
+struct DatasetClip {
+    std::string name;        // file stem, plus "#k" for the k-th window of a long clip
+    int dataset = 0;         // 1 or 2
+    std::string content;     // e.g. "walk-turn-left"
+    std::string style;       // e.g. "elderly"
+    int take = 0;
+    Split split = Split::kTrain;
+    Features features;       // unnormalised, 12.5 fps, T x 64
+    Features mirrored;       // the same clip left/right mirrored (content label: mirror_content)
+};
+
+struct MotionDataset {
+    std::vector<DatasetClip> clips;
+    FeatureStats stats;               // TRAIN split only, originals + mirrors
+    std::vector<std::string> sources; // the Bandai folders it was built from
+    std::string signature;            // dataset_source_signature(sources) when built
+
+    // Sorted content labels present in the dataset (mirrored labels included): class ids for the
+    // action recogniser.
+    std::vector<std::string> contents() const;
+    // Indices of the clips of one split.
+    std::vector<int> split_indices(Split split) const;
+    long long total_frames(Split split) const;
+};
+
+// The split of one group under the rule above, given its rank within its (dataset, content).
+Split split_for_rank(int rank);
+// 64-bit FNV-1a hash (the split's ordering key).
+uint64_t fnv1a64(const std::string& text);
+
+struct DatasetBuildOptions {
+    int min_frames = 10;
+    int max_frames = 500;
+    int threads = 2;
+    // Called after each file with (files done, files total); may be empty.
+    std::function<void(int, int)> progress;
+};
+
+// The Bandai folders under `data`: `data` itself when it holds cfg/content_label.txt, otherwise its
+// sub-folders that do (sorted). Throws InputError naming `data` when there is none.
+std::vector<std::string> find_bandai_folders(const std::string& data);
+
+// Reads every clip of the given Bandai folders and computes features and statistics.
+// Throws InputError (naming the file) for unreadable or inconsistent input.
+MotionDataset build_dataset(const std::vector<std::string>& bandai_folders, const DatasetBuildOptions& options = {});
+
+// The cache file: "TVDSET1\n", a little-endian uint64 header length, a JSON header (clips, stats,
+// sources, and a signature of the source files: names and sizes), then the float32 features.
+void save_dataset_cache(const MotionDataset& dataset, const std::string& path);
+MotionDataset load_dataset_cache(const std::string& path);
+// Signature of the inputs (every BVH/JSON file name and size), stored in the cache to detect staleness.
+std::string dataset_source_signature(const std::vector<std::string>& bandai_folders);
+
+// What `train` and `eval` call: `data` is a Bandai folder or a folder of them. Uses the cache at
+// `cache_path` when its signature matches (empty path: "<data>/.temos-viz-dataset.bin"), else builds
+// and writes it (a cache that cannot be written is only a warning). `log` receives progress lines.
+MotionDataset load_or_build_dataset(const std::string& data, const std::string& cache_path,
+                                    const DatasetBuildOptions& options,
+                                    const std::function<void(const std::string&)>& log = {});
+
+}  // namespace tv

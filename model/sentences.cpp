@@ -1,0 +1,299 @@
+// sentences.cpp: the phrasing tables behind sentences.h.
+//
+// Right-side contents are not written out: their phrasings are the left-side ones with "left" and
+// "right" swapped, which is what makes mirror augmentation consistent by construction.
+#include "model/sentences.h"
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace tv {
+namespace {
+
+struct Phrasings {
+    std::vector<std::string> train;
+    std::vector<std::string> held_out;
+};
+
+// Verb phrases in the third person singular, completing "a person ...".
+const std::map<std::string, Phrasings>& content_table() {
+    static const std::map<std::string, Phrasings> table = [] {
+        std::map<std::string, Phrasings> t;
+        t["walk"] = {{"walks forward", "is walking forward", "walks straight ahead", "takes a few steps forward",
+                      "walks forwards"},
+                     {"strolls ahead", "moves forward on foot"}};
+        t["walk-back"] = {{"walks backwards", "is walking backward", "steps backwards", "walks back"},
+                          {"moves backward step by step", "retreats without turning around"}};
+        t["walk-left"] = {{"walks to the left", "walks sideways to the left", "steps sideways to the left",
+                           "is walking toward the left"},
+                          {"moves sideways in the left direction", "sidesteps left"}};
+        t["walk-turn-left"] = {{"walks and turns left", "walks forward and turns to the left",
+                                "turns left while walking", "walks in a curve to the left"},
+                               {"makes a left turn as they walk", "walks then changes direction to the left"}};
+        t["run"] = {{"runs forward", "is running", "jogs forward", "runs ahead"},
+                    {"is jogging straight ahead", "goes forward at a running pace"}};
+        t["dash"] = {{"sprints forward", "dashes forward", "runs very fast", "sprints"},
+                     {"races ahead at full speed", "rushes forward as fast as possible"}};
+        t["bow"] = {{"bows", "bows politely", "takes a bow", "bends forward in a bow"},
+                    {"makes a respectful bow", "greets with a deep bow"}};
+        t["bye"] = {{"waves goodbye", "says goodbye with a wave of the hand", "waves a hand to say bye"},
+                    {"bids farewell with a hand wave"}};
+        t["byebye"] = {{"waves goodbye repeatedly", "waves bye bye with big movements", "keeps waving goodbye"},
+                       {"waves farewell again and again"}};
+        t["guide"] = {{"shows the way with an arm gesture", "guides someone with the hand",
+                       "points the way with an open hand"},
+                      {"directs somebody with a sweep of the arm"}};
+        t["call"] = {{"calls someone over", "beckons someone to come closer", "calls out and waves someone over"},
+                     {"summons somebody with a hand gesture"}};
+        t["respond"] = {{"responds to someone", "answers someone with a gesture", "replies with a gesture"},
+                        {"reacts to a question"}};
+        t["punch"] = {{"punches", "throws a punch", "punches forward", "punches with the fist"},
+                      {"strikes with a fist", "hits forward with a jab"}};
+        t["kick"] = {{"kicks", "kicks forward", "kicks with one leg", "does a kick"},
+                     {"strikes with the foot", "delivers a kick"}};
+        t["slash"] = {{"slashes with a sword", "swings a sword", "slashes"},
+                      {"cuts with a blade", "strikes with a katana"}};
+        t["dance-short"] = {{"dances", "is dancing", "does a short dance"},
+                            {"performs a brief dance routine"}};
+        t["wave-both-hands"] = {{"waves both hands", "waves with both hands", "waves both arms"},
+                                {"greets with both hands waving", "shakes both hands in the air"}};
+        t["wave-left-hand"] = {{"waves the left hand", "waves with the left hand", "waves using the left arm"},
+                               {"greets with the left hand", "signals with the left hand"}};
+        t["raise-up-both-hands"] = {{"raises both hands", "raises both arms up", "lifts both hands up"},
+                                    {"puts both hands up in the air", "holds both arms overhead"}};
+        t["raise-up-left-hand"] = {{"raises the left hand", "lifts the left arm up", "raises the left arm"},
+                                   {"puts the left hand up in the air", "holds the left arm overhead"}};
+        // Right-side contents: the left ones mirrored.
+        for (const char* left : {"walk-left", "walk-turn-left", "wave-left-hand", "raise-up-left-hand"}) {
+            Phrasings p = t[left];
+            for (auto& s : p.train) s = swap_left_right(s);
+            for (auto& s : p.held_out) s = swap_left_right(s);
+            t[mirror_content(left)] = p;
+        }
+        return t;
+    }();
+    return table;
+}
+
+// Per style: subjects that carry the style ("an elderly person"), and adverbial phrases for a neutral
+// subject ("a person walks forward slowly").
+struct StylePhrasings {
+    std::vector<std::string> subjects, adverbs;             // training
+    std::vector<std::string> held_subjects, held_adverbs;   // evaluation only
+};
+
+const std::vector<std::string> kNeutralSubjects = {"a person", "someone", "a man", "a woman", "the person"};
+const std::vector<std::string> kHeldNeutralSubjects = {"an individual", "somebody"};
+
+const std::map<std::string, StylePhrasings>& style_table() {
+    static const std::map<std::string, StylePhrasings> table = [] {
+        std::map<std::string, StylePhrasings> t;
+        t["normal"] = {kNeutralSubjects, {}, kHeldNeutralSubjects, {}};
+        t["happy"] = {{"a happy person", "a cheerful man", "a happy woman"}, {"happily", "cheerfully"},
+                      {"a joyful person"}, {"joyfully"}};
+        t["sad"] = {{"a sad person", "an unhappy man", "a sad woman"}, {"sadly"},
+                    {"a gloomy person"}, {"sorrowfully"}};
+        t["angry"] = {{"an angry person", "an angry man"}, {"angrily"}, {"a furious person"}, {"furiously"}};
+        t["proud"] = {{"a proud person", "a proud man"}, {"proudly"}, {"an arrogant person"}, {"haughtily"}};
+        t["not-confident"] = {{"an insecure person", "a shy person", "a timid man"}, {"timidly", "shyly"},
+                              {"a nervous person"}, {"nervously"}};
+        t["masculinity"] = {{"a masculine man", "a manly person", "a strong man"}, {"in a masculine way"},
+                            {"a macho man"}, {"in a manly way"}};
+        t["masculine"] = t["masculinity"];
+        t["feminine"] = {{"a feminine woman", "a graceful woman"}, {"in a feminine way", "gracefully"},
+                         {"a ladylike woman"}, {"elegantly"}};
+        t["childish"] = {{"a child", "a childish person", "a little kid"}, {"playfully", "like a child"},
+                         {"a young kid"}, {"like a little boy"}};
+        t["youthful"] = {{"a young person", "a youthful man", "a teenager"}, {"in a youthful way"},
+                         {"a youngster"}, {"like a young man"}};
+        t["old"] = {{"an old man", "an elderly person", "an old woman", "a senior"}, {"slowly", "stiffly"},
+                    {"an aged person", "a grandpa"}, {"feebly"}};
+        t["elderly"] = t["old"];
+        t["tired"] = {{"a tired person", "an exhausted man", "a tired man"}, {"wearily", "tiredly"},
+                      {"a weary person", "a fatigued person"}, {"sluggishly"}};
+        t["exhausted"] = t["tired"];
+        t["active"] = {{"an energetic person", "an active man", "a lively person"}, {"energetically", "vigorously"},
+                       {"a dynamic person"}, {"briskly"}};
+        t["musical"] = {{"a performer", "a stage actor"}, {"theatrically", "like in a musical"},
+                        {"an actor on stage"}, {"dramatically"}};
+        t["giant"] = {{"a giant", "a huge heavy man", "a big heavy person"}, {"heavily", "ponderously"},
+                      {"a gigantic person"}, {"like a giant"}};
+        t["chimpira"] = {{"a thug", "a delinquent", "a punk"}, {"in a swaggering way", "like a thug"},
+                         {"a hoodlum"}, {"like a gangster"}};
+        return t;
+    }();
+    return table;
+}
+
+const Phrasings& content_phrasings(const std::string& content) {
+    const auto it = content_table().find(content);
+    if (it == content_table().end()) throw std::invalid_argument("unknown motion content label '" + content + "'");
+    return it->second;
+}
+
+const StylePhrasings& style_phrasings(const std::string& style) {
+    const auto it = style_table().find(style);
+    if (it == style_table().end()) throw std::invalid_argument("unknown motion style label '" + style + "'");
+    return it->second;
+}
+
+template <class T>
+const T& pick(const std::vector<T>& v, std::mt19937_64& rng) {
+    return v[std::uniform_int_distribution<size_t>(0, v.size() - 1)(rng)];
+}
+
+bool is_word_byte(unsigned char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c >= 0x80;
+}
+
+}  // namespace
+
+const std::vector<std::string>& known_contents() {
+    static const std::vector<std::string> v = [] {
+        std::vector<std::string> out;
+        for (const auto& [k, _] : content_table()) out.push_back(k);
+        return out;
+    }();
+    return v;
+}
+
+const std::vector<std::string>& known_styles() {
+    static const std::vector<std::string> v = [] {
+        std::vector<std::string> out;
+        for (const auto& [k, _] : style_table()) out.push_back(k);
+        return out;
+    }();
+    return v;
+}
+
+std::string strip_dataset_prefix(const std::string& label) {
+    if (label.rfind("dataset-", 0) == 0) {
+        const size_t u = label.find('_');
+        if (u != std::string::npos) return label.substr(u + 1);
+    }
+    return label;
+}
+
+std::string mirror_content(const std::string& content) {
+    // Swap the side word inside the hyphenated label.
+    std::string out = content;
+    const auto replace_token = [&](const std::string& from, const std::string& to) {
+        const size_t p = content.find(from);
+        if (p == std::string::npos) return false;
+        const bool starts = p == 0 || content[p - 1] == '-';
+        const bool ends = p + from.size() == content.size() || content[p + from.size()] == '-';
+        if (!starts || !ends) return false;
+        out = content.substr(0, p) + to + content.substr(p + from.size());
+        return true;
+    };
+    if (!replace_token("left", "right")) replace_token("right", "left");
+    return out;
+}
+
+std::string swap_left_right(const std::string& text) {
+    std::string out;
+    size_t i = 0;
+    while (i < text.size()) {
+        if (!is_word_byte(static_cast<unsigned char>(text[i]))) {
+            out += text[i++];
+            continue;
+        }
+        size_t j = i;
+        while (j < text.size() && is_word_byte(static_cast<unsigned char>(text[j]))) ++j;
+        std::string word = text.substr(i, j - i);
+        std::string lower = word;
+        for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        std::string repl;
+        if (lower == "left") repl = "right";
+        if (lower == "right") repl = "left";
+        if (!repl.empty()) {
+            if (word == "LEFT" || word == "RIGHT") {
+                for (auto& c : repl) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+            } else if (std::isupper(static_cast<unsigned char>(word[0]))) {
+                repl[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(repl[0])));
+            }
+            word = repl;
+        }
+        out += word;
+        i = j;
+    }
+    return out;
+}
+
+namespace {
+
+// The three sentence forms: styled subject + predicate; neutral subject + predicate + adverb;
+// styled subject + predicate + adverb. "normal" has no adverbs, so only the first form applies.
+std::string compose(const std::string& subject, const std::string& predicate, const std::string& adverb) {
+    return adverb.empty() ? subject + " " + predicate : subject + " " + predicate + " " + adverb;
+}
+
+}  // namespace
+
+std::string random_sentence(const std::string& content, const std::string& style, PhrasingSet set,
+                            std::mt19937_64& rng) {
+    const Phrasings& c = content_phrasings(content);
+    const StylePhrasings& s = style_phrasings(style);
+    const bool train = set == PhrasingSet::kTrain;
+    const auto& predicates = train ? c.train : c.held_out;
+    const auto& subjects = train ? s.subjects : s.held_subjects;
+    const auto& adverbs = train ? s.adverbs : s.held_adverbs;
+    const auto& neutral = train ? kNeutralSubjects : kHeldNeutralSubjects;
+    const std::string& predicate = pick(predicates, rng);
+    if (adverbs.empty()) return compose(pick(subjects, rng), predicate, "");
+    switch (std::uniform_int_distribution<int>(0, 2)(rng)) {
+        case 0: return compose(pick(subjects, rng), predicate, "");
+        case 1: return compose(pick(neutral, rng), predicate, pick(adverbs, rng));
+        default: return compose(pick(subjects, rng), predicate, pick(adverbs, rng));
+    }
+}
+
+std::vector<std::string> all_sentences(const std::string& content, const std::string& style, PhrasingSet set) {
+    const Phrasings& c = content_phrasings(content);
+    const StylePhrasings& s = style_phrasings(style);
+    const bool train = set == PhrasingSet::kTrain;
+    const auto& predicates = train ? c.train : c.held_out;
+    const auto& subjects = train ? s.subjects : s.held_subjects;
+    const auto& adverbs = train ? s.adverbs : s.held_adverbs;
+    const auto& neutral = train ? kNeutralSubjects : kHeldNeutralSubjects;
+    std::set<std::string> out;
+    for (const auto& p : predicates) {
+        for (const auto& subj : subjects) out.insert(compose(subj, p, ""));
+        for (const auto& a : adverbs) {
+            for (const auto& subj : neutral) out.insert(compose(subj, p, a));
+            for (const auto& subj : subjects) out.insert(compose(subj, p, a));
+        }
+    }
+    return {out.begin(), out.end()};
+}
+
+std::vector<std::string> sentence_vocabulary() {
+    std::set<std::string> words;
+    for (const auto& c : known_contents())
+        for (const auto& s : known_styles())
+            for (PhrasingSet set : {PhrasingSet::kTrain, PhrasingSet::kHeldOut})
+                for (const auto& sentence : all_sentences(c, s, set))
+                    for (auto& w : split_words(sentence)) words.insert(w);
+    return {words.begin(), words.end()};
+}
+
+std::vector<std::string> split_words(const std::string& text) {
+    std::vector<std::string> words;
+    std::string cur;
+    for (const char ch : text) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (is_word_byte(c)) {
+            cur += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : ch;
+        } else if (!cur.empty()) {
+            words.push_back(cur);
+            cur.clear();
+        }
+    }
+    if (!cur.empty()) words.push_back(cur);
+    return words;
+}
+
+}  // namespace tv

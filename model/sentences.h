@@ -1,0 +1,62 @@
+// sentences.h: natural-language descriptions made from the Bandai Namco (content, style) labels.
+//
+// Used by training (one random sentence per clip per epoch, as TEMOS picks one annotation per motion
+// per epoch), by the evaluation (test sentences and the held-out phrasings) and by the GloVe
+// vocabulary builder (every word training can produce must be in the bundle). Torch-free.
+//
+// A sentence is  subject(style) + predicate(content) [+ adverb(style)], e.g. "an elderly person
+// walks forward slowly". Every content and style has several TRAINING phrasings and, separately, a
+// few HELD-OUT phrasings (different words and constructions) that training never sees: the
+// evaluation generates from them to measure whether the model generalises beyond the templates.
+//
+// Left/right: mirror_content() maps walk-left <-> walk-right, walk-turn-left <-> walk-turn-right,
+// wave-left-hand <-> wave-right-hand, raise-up-left-hand <-> raise-up-right-hand; swap_left_right()
+// swaps the words "left" and "right" in a text. The phrasings are written so that
+// swap_left_right(a sentence of content c) is a sentence of mirror_content(c) (tested).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace tv {
+
+enum class PhrasingSet {
+    kTrain,    // what training samples from
+    kHeldOut,  // never seen in training; evaluation only
+};
+
+// All content labels the phrasing tables know (the union of both Bandai Namco datasets, without the
+// "dataset-N_" prefix), sorted; and all style labels.
+const std::vector<std::string>& known_contents();
+const std::vector<std::string>& known_styles();
+
+// The label with its "dataset-N_" prefix removed ("dataset-2_walk" -> "walk").
+std::string strip_dataset_prefix(const std::string& label);
+
+// The left/right counterpart of a content label (itself when it has no side).
+std::string mirror_content(const std::string& content);
+
+// Swaps the whole words "left" <-> "right" (case kept for a leading capital). Other text unchanged.
+std::string swap_left_right(const std::string& text);
+
+// One random sentence for (content, style) from the given phrasing set, lower case, no final period.
+// Throws std::invalid_argument for an unknown content or style.
+std::string random_sentence(const std::string& content, const std::string& style, PhrasingSet set,
+                            std::mt19937_64& rng);
+
+// Every sentence the set can produce for (content, style), sorted and unique (for tests and for
+// collecting vocabulary).
+std::vector<std::string> all_sentences(const std::string& content, const std::string& style, PhrasingSet set);
+
+// Every distinct word (lower case, as tv::split_words would produce) that any sentence of either
+// set can contain, sorted. The GloVe vocabulary builder keeps all of them.
+std::vector<std::string> sentence_vocabulary();
+
+// Lower-cases ASCII and splits into words: maximal runs of ASCII letters and digits and of non-ASCII
+// UTF-8 bytes (so "cafe\u0301" stays one word); everything else (spaces, punctuation, hyphens,
+// apostrophes) separates words and is dropped. The word splitter of the GloVe text-encoder kind.
+std::vector<std::string> split_words(const std::string& text);
+
+}  // namespace tv

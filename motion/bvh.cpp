@@ -348,6 +348,11 @@ BvhMotion parse_bvh(const std::string& text, const std::string& source) {
     if (status != NumberStatus::kOk || frame_time <= 0)
         throw_input_error(source, static_cast<int>(time_line) + 1,
                           "Frame Time must be a positive finite number of seconds, found " + quote(time_text));
+    // Bounded so that resampling to 12.5 fps stays finite and a float fps stays meaningful: 100 kHz
+    // to one frame a minute is far wider than any capture.
+    if (frame_time < 1e-5 || frame_time > 60.0)
+        throw_input_error(source, static_cast<int>(time_line) + 1,
+                          "Frame Time " + quote(time_text) + " s is implausible (expected 0.00001 .. 60 s per frame)");
     motion.frame_time = frame_time;
 
     // Frame lines: exactly `declared` non-blank lines of num_channels numbers each.

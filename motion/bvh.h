@@ -43,7 +43,7 @@ struct BvhMotion {
     std::vector<BvhJoint> joints;     // depth-first, parents always before their children
     int num_channels = 0;             // values per frame line
     int frames = 0;
-    double frame_time = 0.0;          // seconds per frame (> 0)
+    double frame_time = 0.0;          // seconds per frame, 1e-5 .. 60 (others are rejected)
     std::vector<double> values;       // frames x num_channels, row-major
 
     double fps() const { return 1.0 / frame_time; }

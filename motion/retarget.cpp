@@ -256,6 +256,12 @@ std::vector<glm::dvec3> map_bvh_joints(const BvhMotion& bvh, const JointMapping&
 
 Motion retarget_bvh(const BvhMotion& bvh, const JointMapping& mapping, const RetargetOptions& options,
                     RetargetReport* report) {
+    // A bound on what resampling may allocate: 3 hours at 12.5 fps is 135k frames (34 MB).
+    const double duration = (bvh.frames - 1) * bvh.frame_time;
+    if (duration > kMaxImportSeconds)
+        throw_input_error(bvh.source, 0,
+                          "the motion lasts " + std::to_string(duration) + " s (Frames x Frame Time); more than " +
+                              std::to_string(static_cast<int>(kMaxImportSeconds)) + " s is not supported");
     const std::vector<glm::dvec3> mapped = map_bvh_joints(bvh, mapping);
     const int frames = bvh.frames;
     auto at = [&](int f, int j) { return mapped[static_cast<size_t>(f) * kNumJoints + j]; };

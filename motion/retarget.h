@@ -44,6 +44,7 @@
 
 namespace tv {
 
+constexpr double kMaxImportSeconds = 3 * 3600.0;   // longer clips are refused (InputError)
 constexpr double kMmmReferenceLegLength = 491.0;  // thigh 245 + shank 246, MMM reference units
 // The MMM Mrot placement in the foot frame (see above).
 constexpr double kMrotAlongFoot = 0.3335;

@@ -205,6 +205,8 @@ TEST(Bvh, BadInputNamesFileAndLine) {
         {"zero frames", with_frames("MOTION\nFrames: 0\nFrame Time: 0.1\n", ""), "bad.bvh:12:", "zero frames"},
         {"extra frames", with_frames(motion, "1 2 3\n1 2 3\n1 2 3\n"), "bad.bvh:16:", "more frame lines"},
         {"bad frame time", with_frames("MOTION\nFrames: 1\nFrame Time: 0\n", "1 2 3\n"), "bad.bvh:13:", "Frame Time"},
+        {"huge frame time", with_frames("MOTION\nFrames: 1\nFrame Time: 1e10\n", "1 2 3\n"), "bad.bvh:13:", "implausible"},
+        {"tiny frame time", with_frames("MOTION\nFrames: 1\nFrame Time: 1e-300\n", "1 2 3\n"), "bad.bvh:13:", "implausible"},
         {"missing frame time", with_frames("MOTION\nFrames: 1\n", "1 2 3\n"), "bad.bvh:13:", "Frame Time"},
         {"missing Frames", with_frames("MOTION\n", ""), "bad.bvh:11:", "truncated"},
         {"unknown channel", "HIERARCHY\nROOT R\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Wrotation\n}\n" + motion,

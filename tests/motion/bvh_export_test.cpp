@@ -11,6 +11,7 @@
 #include "motion/error.h"
 #include "motion/export_frame.h"
 #include "motion/file_io.h"
+#include "motion/import.h"
 #include "tests/motion/synthetic_body.h"
 #include "tests/test_support.h"
 
@@ -95,6 +96,33 @@ TEST(BvhExport, ResampledAndSeveralMotions) {
         // Linear resampling shortens bones between original frames a little (see gltf tests).
         EXPECT_LT(compare_positions(expected[0].joints, read_back(bvh)).max, 6e-3);
     }
+}
+
+// Every Bandai Namco clip of dataset 1: import, export BVH, read back with the BVH reader; the
+// file must reproduce the exporter's own FK (to the printed precision), whose error against the
+// input is that of the rotation solver (see the glTF round trip for the per-joint table).
+TEST(BvhExport, RoundTripOnBandaiClips) {
+    const std::string data = test::bandai_data_dir(1);
+    TV_REQUIRE_DATA(data, "Bandai Namco dataset 1");
+    const std::string dir = test::make_temp_dir("bandai");
+    double total = 0.0, worst = 0.0, worst_file_vs_fk = 0.0;
+    size_t frames = 0;
+    const std::vector<std::string> clips = test::list_files(data, ".bvh");
+    for (const std::string& clip : clips) {
+        const Motion m = load_motion_file(clip);
+        const BvhExportReport report = export_bvh(dir + "/clip.bvh", {m}, {});
+        const std::vector<glm::vec3> file = read_back(read_bvh(dir + "/clip.bvh"));
+        const std::vector<Motion> expected = prepare_motions_for_export({m}, 0);
+        const FkError e = compare_positions(expected[0].joints, file);
+        worst_file_vs_fk = std::max(worst_file_vs_fk, std::fabs(e.max - report.per_motion[0].max));
+        total += e.mean * m.frames();
+        frames += static_cast<size_t>(m.frames());
+        worst = std::max(worst, e.max);
+    }
+    std::printf("BVH, Bandai Namco 1, %zu clips: FK error mean %.3f cm, max %.3f cm\n", clips.size(), 100 * total / frames, 100 * worst);
+    EXPECT_LT(worst_file_vs_fk, 1e-4);
+    EXPECT_LT(total / frames, 0.005);
+    EXPECT_LT(worst, 0.10);
 }
 
 TEST(BvhExport, BadInputWritesNothing) {

@@ -14,6 +14,7 @@
 #include "motion/error.h"
 #include "motion/export_frame.h"
 #include "motion/file_io.h"
+#include "motion/import.h"
 #include "tests/motion/synthetic_body.h"
 #include "tests/test_support.h"
 
@@ -269,12 +270,76 @@ TEST(GltfExport, KhronosValidatorReportsNoErrorsOrWarnings) {
         {"fps30.gltf", motions, {true, 30}},
         {"single_frame.glb", {one_frame}, {}},
     };
+    std::string files;
     for (const Case& c : cases) {
         export_gltf(dir + "/" + c.file, c.motions, c.options);
-        std::string output;
-        const int rc = test::run_command("node " + validator_dir + "/validate.mjs " + dir + "/" + c.file, &output);
-        std::printf("%s", output.c_str());
-        EXPECT_EQ(rc, 0) << c.file << ":\n" << output;
+        files += " " + dir + "/" + c.file;
+    }
+    // One node process for all files (its start-up dominates the run time).
+    std::string output;
+    const int rc = test::run_command("node " + validator_dir + "/validate.mjs" + files, &output);
+    std::printf("%s", output.c_str());
+    EXPECT_EQ(rc, 0) << output;
+    for (const Case& c : cases)
+        EXPECT_NE(output.find(c.file + ": 0 errors, 0 warnings"), std::string::npos) << c.file << " not validated:\n" << output;
+}
+
+// Real captures: every Bandai Namco clip of dataset 1, imported (retargeted to MMM at 12.5 fps),
+// exported to GLB, read back and re-posed from the file. Bone lengths of retargeted captures vary
+// over time, so without --exact the error is the deviation from the median skeleton; with
+// --exact the file reproduces the input.
+TEST(GltfExport, RoundTripOnBandaiClips) {
+    const std::string data = test::bandai_data_dir(1);
+    TV_REQUIRE_DATA(data, "Bandai Namco dataset 1");
+    const std::vector<std::string> clips = test::list_files(data, ".bvh");
+    ASSERT_FALSE(clips.empty());
+    const std::string dir = test::make_temp_dir("bandai");
+    for (bool exact : {false, true}) {
+        std::array<double, kNumJoints> sum{}, max{};
+        double total = 0.0, worst = 0.0;
+        std::string worst_clip;
+        size_t frames = 0;
+        for (const std::string& clip : clips) {
+            const Motion m = load_motion_file(clip);
+            const std::string out = dir + (exact ? "/exact.glb" : "/clip.glb");
+            export_gltf(out, {m}, {exact, 0});
+            const tinygltf::Model model = load(out);
+            const std::vector<Motion> expected = prepare_motions_for_export({m}, 0);
+            const FkError e = compare_positions(expected[0].joints, file_fk(model, read_animation(model, model.animations[0])));
+            const size_t n = static_cast<size_t>(m.frames());
+            for (int j = 0; j < kNumJoints; ++j) {
+                sum[j] += e.joint_mean[j] * static_cast<double>(n);
+                max[j] = std::max(max[j], e.joint_max[j]);
+            }
+            total += e.mean * static_cast<double>(n);
+            frames += n;
+            if (e.max > worst) {
+                worst = e.max;
+                worst_clip = fs::path(clip).filename().string();
+            }
+        }
+        std::printf("Bandai Namco 1, %zu clips, %zu frames, %s: FK error mean %.3f cm, max %.3f cm (%s)\n", clips.size(), frames,
+                    exact ? "--exact" : "rotations only", 100.0 * total / static_cast<double>(frames), 100.0 * worst, worst_clip.c_str());
+        std::printf("  %-11s %9s %9s\n", "joint", "mean cm", "max cm");
+        for (int j = 0; j < kNumJoints; ++j)
+            std::printf("  %-11s %9.3f %9.3f\n", joint_display_name(j), 100.0 * sum[j] / static_cast<double>(frames), 100.0 * max[j]);
+        // The last clip's file through the Khronos validator too (real data, both modes).
+        const std::string validator_dir = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tests/gltf_validator";
+        if (fs::exists(validator_dir + "/node_modules/gltf-validator")) {
+            std::string output;
+            EXPECT_EQ(test::run_command("node " + validator_dir + "/validate.mjs " + dir + (exact ? "/exact.glb" : "/clip.glb"), &output), 0)
+                << output;
+            std::printf("%s", output.c_str());
+        }
+        if (exact) {
+            EXPECT_LT(worst, 1e-4);
+        } else {
+            // Documented bounds (README): mean under 0.5 cm, max under 10 cm. The large errors are
+            // at the shoulders: MMM has no clavicle, so a shrug moves LS/RS relative to the neck
+            // frame, which one rotation at BLN cannot follow (the arm then follows translated).
+            EXPECT_LT(total / static_cast<double>(frames), 0.005);
+            EXPECT_LT(worst, 0.10);
+        }
     }
 }
 

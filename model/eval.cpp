@@ -1,0 +1,264 @@
+// eval.cpp: `temos-viz eval` (see eval.h for the protocol). Torch-free: the model runs behind
+// model/temos.h, the recogniser behind model/recognizer.h.
+#include "model/eval.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "model/recognizer.h"
+#include "model/sentences.h"
+#include "model/temos.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "motion/foot_contact.h"
+
+namespace tv {
+namespace {
+
+// Deterministic per-clip generator: the same clip gets the same sentences for a seed, whatever the
+// --limit or the order.
+std::mt19937_64 clip_rng(long long seed, const std::string& name, uint64_t salt) {
+    return std::mt19937_64(fnv1a64(name) ^ (static_cast<uint64_t>(seed) * 0x9E3779B97F4A7C15ULL) ^ salt);
+}
+
+// A motion held at its last frame (or cut) to exactly `frames` frames.
+Motion fit_length(const Motion& m, int frames) {
+    Motion out = make_motion(frames, m.fps);
+    for (int t = 0; t < frames; ++t) {
+        const int src = std::min(t, m.frames() - 1);
+        for (int j = 0; j < kNumJoints; ++j) out.at(t, j) = m.at(src, j);
+    }
+    return out;
+}
+
+double mean_of(const std::vector<double>& v) {
+    if (v.empty()) return 0;
+    double s = 0;
+    for (double x : v) s += x;
+    return s / v.size();
+}
+
+std::string fmt(double v, int prec = 3) {
+    if (v < 0) return "-";
+    char b[32];
+    std::snprintf(b, sizeof b, "%.*f", prec, v);
+    return b;
+}
+
+std::string render_table(const EvalReport& r, const std::string& header, bool markdown) {
+    std::ostringstream s;
+    if (markdown) {
+        s << header << "\n\n";
+        s << "| | APE root | APE traj | APE mean local | APE mean global | AVE root | AVE traj | AVE mean local | AVE "
+             "mean global | foot skating | action accuracy | diversity |\n";
+        s << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const auto& row : r.rows)
+            s << "| " << row.name << " | " << fmt(row.ape.root) << " | " << fmt(row.ape.traj) << " | "
+              << fmt(row.ape.mean_local) << " | " << fmt(row.ape.mean_global) << " | " << fmt(row.ave.root) << " | "
+              << fmt(row.ave.traj) << " | " << fmt(row.ave.mean_local) << " | " << fmt(row.ave.mean_global) << " | "
+              << fmt(row.foot_skating) << " | " << fmt(row.accuracy) << " | " << fmt(row.diversity) << " |\n";
+        return s.str();
+    }
+    s << header << "\n";
+    char line[512];
+    std::snprintf(line, sizeof line, "%-44s %-31s %-31s %6s %6s %6s\n", "", "APE (m)", "AVE (m)", "foot", "action",
+                  "diver-");
+    s << line;
+    std::snprintf(line, sizeof line, "%-44s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s\n", "", "root", "traj", "local",
+                  "global", "root", "traj", "local", "global", "skate", "acc.", "sity");
+    s << line;
+    for (const auto& row : r.rows) {
+        std::snprintf(line, sizeof line, "%-44s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s\n", row.name.c_str(),
+                      fmt(row.ape.root).c_str(), fmt(row.ape.traj).c_str(), fmt(row.ape.mean_local).c_str(),
+                      fmt(row.ape.mean_global).c_str(), fmt(row.ave.root).c_str(), fmt(row.ave.traj).c_str(),
+                      fmt(row.ave.mean_local).c_str(), fmt(row.ave.mean_global).c_str(), fmt(row.foot_skating).c_str(),
+                      fmt(row.accuracy).c_str(), fmt(row.diversity).c_str());
+        s << line;
+    }
+    return s.str();
+}
+
+}  // namespace
+
+EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const std::string&)>& log_fn) {
+    const auto log = [&](const std::string& s) {
+        if (log_fn) log_fn(s);
+    };
+    if (o.samples < 1 || o.samples > 100) throw InputError("--samples: expected 1..100");
+    if (!o.markdown.empty()) check_output_path(o.markdown);
+    const auto t0 = std::chrono::steady_clock::now();
+    DatasetBuildOptions build;
+    const MotionDataset ds = load_or_build_dataset(o.data, o.cache, build, log);
+    TemosParams params = temos_default_params();
+    params.threads = o.threads;
+    auto model = Temos::load(o.model, params);
+    log("model: " + model->summary());
+
+    std::vector<int> clips = ds.split_indices(o.split);
+    if (o.limit > 0 && static_cast<int>(clips.size()) > o.limit) clips.resize(o.limit);
+    if (clips.empty()) throw InputError("--split: no clips in the " + std::string(split_name(o.split)) + " split");
+    std::map<std::string, std::vector<int>> train_by_content;
+    for (int i : ds.split_indices(Split::kTrain)) train_by_content[ds.clips[i].content].push_back(i);
+
+    // Static mean pose: the train mean features with zero velocity and heading change, repeated.
+    const auto static_pose = [&](int frames) {
+        Features f = make_features(frames);
+        for (int t = 0; t < frames; ++t)
+            for (int d = 0; d < kNumFeatures; ++d)
+                f.at(t, d) = (d == kFeatDTheta || d == kFeatVelX || d == kFeatVelZ) ? 0.0f : ds.stats.mean[d];
+        return features_to_motion(f);
+    };
+
+    const int N = o.samples;
+    std::vector<Motion> gt, gen1, held, stat, retr;
+    std::vector<std::vector<Motion>> samples;
+    std::vector<std::vector<Motion>> retr_n;  // N random same-label train motions, for reference diversity
+    std::vector<std::string> contents;
+    long long frames = 0;
+    size_t unknown_words = 0;
+    for (size_t k = 0; k < clips.size(); ++k) {
+        const DatasetClip& c = ds.clips[clips[k]];
+        const int T = c.features.frames;
+        frames += T;
+        contents.push_back(c.content);
+        gt.push_back(features_to_motion(c.features));
+        auto rng = clip_rng(o.seed, c.name, 1);
+        const std::string sentence = random_sentence(c.content, c.style, PhrasingSet::kTrain, rng);
+        const std::string held_sentence = random_sentence(c.content, c.style, PhrasingSet::kHeldOut, rng);
+        unknown_words += model->tokenize(held_sentence).unknown_words.size();
+        GenerateOptions g;
+        g.frames = T;
+        g.seed = o.seed;
+        g.samples = N;
+        samples.push_back(model->generate(sentence, g));
+        gen1.push_back(samples.back()[0]);
+        g.samples = 1;
+        held.push_back(model->generate(held_sentence, g)[0]);
+        stat.push_back(static_pose(T));
+        const auto& pool = train_by_content.at(c.content);
+        std::vector<Motion> rn;
+        for (int s = 0; s < N; ++s) {
+            const DatasetClip& r = ds.clips[pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(rng)]];
+            rn.push_back(fit_length(features_to_motion(r.features), T));
+        }
+        retr.push_back(rn[0]);
+        retr_n.push_back(std::move(rn));
+        if ((k + 1) % 50 == 0 || k + 1 == clips.size())
+            log("eval: generated for " + std::to_string(k + 1) + "/" + std::to_string(clips.size()) + " clips");
+    }
+    if (unknown_words) log("eval: note: " + std::to_string(unknown_words) + " held-out words were not in the vocabulary");
+
+    const auto pairs_of = [&](const std::vector<Motion>& m) {
+        std::vector<std::pair<const Motion*, const Motion*>> p;
+        for (size_t i = 0; i < m.size(); ++i) p.emplace_back(&gt[i], &m[i]);
+        return p;
+    };
+    const auto skating = [](const std::vector<Motion>& m) {
+        std::vector<double> v;
+        for (const auto& x : m) v.push_back(foot_skating_ratio(x));
+        return mean_of(v);
+    };
+
+    log("eval: training the action recogniser on the train split");
+    RecognizerOptions ro;
+    ro.threads = o.threads;
+    const ActionRecognizer rec = ActionRecognizer::train(ds, ro, log);
+    const auto accuracy = [&](const std::vector<Motion>& m) {
+        std::vector<Features> feats;
+        feats.reserve(m.size());
+        for (const auto& x : m) feats.push_back(motion_to_features(x));
+        std::vector<const Features*> ptr;
+        for (const auto& f : feats) ptr.push_back(&f);
+        const auto pred = rec.classify(ptr);
+        int ok = 0;
+        for (size_t i = 0; i < pred.size(); ++i) ok += pred[i] == rec.label_index(contents[i]);
+        return static_cast<double>(ok) / pred.size();
+    };
+
+    EvalReport r;
+    r.clips = static_cast<int>(clips.size());
+    r.recogniser_train_seconds = rec.train_seconds();
+    const auto add_row = [&](const std::string& name, const MotionMetrics& m, double skate, double acc, double div) {
+        EvalRow row;
+        row.name = name;
+        row.ape = m.ape;
+        row.ave = m.ave;
+        row.foot_skating = skate;
+        row.accuracy = acc;
+        row.diversity = div;
+        r.rows.push_back(row);
+    };
+    r.real_accuracy = accuracy(gt);
+    r.real_foot_skating = skating(gt);
+    add_row("real motions (ground truth)", compute_metrics(pairs_of(gt)), r.real_foot_skating, r.real_accuracy, -1);
+
+    std::vector<const Motion*> gt_ptr;
+    std::vector<std::vector<const Motion*>> sample_ptr;
+    std::vector<Motion> all_samples_flat;
+    std::vector<double> div, div_real;
+    for (size_t i = 0; i < gt.size(); ++i) {
+        gt_ptr.push_back(&gt[i]);
+        std::vector<const Motion*> ps, pr;
+        for (const auto& m : samples[i]) ps.push_back(&m);
+        for (const auto& m : retr_n[i]) pr.push_back(&m);
+        sample_ptr.push_back(ps);
+        if (N >= 2) {
+            div.push_back(sample_diversity(ps));
+            div_real.push_back(sample_diversity(pr));
+        }
+    }
+    const MultiSampleMetrics multi = compute_multi_sample_metrics(gt_ptr, sample_ptr);
+    std::vector<Motion> best, worst;
+    for (size_t i = 0; i < gt.size(); ++i) {
+        best.push_back(samples[i][multi.best_index[i]]);
+        worst.push_back(samples[i][multi.worst_index[i]]);
+        for (const auto& m : samples[i]) all_samples_flat.push_back(m);
+    }
+    const double gen_acc = accuracy(gen1), held_acc = accuracy(held);
+    const std::string n = std::to_string(N);
+    add_row("TEMOS, test sentences, 1 sample", compute_metrics(pairs_of(gen1)), skating(gen1), gen_acc,
+            N >= 2 ? mean_of(div) : -1);
+    if (N >= 2) {
+        add_row("TEMOS, test sentences, average of " + n, multi.average, skating(all_samples_flat), -1, -1);
+        add_row("TEMOS, test sentences, best of " + n + " (root APE)", multi.best, skating(best), accuracy(best), -1);
+        add_row("TEMOS, test sentences, worst of " + n + " (root APE)", multi.worst, skating(worst), accuracy(worst), -1);
+    }
+    add_row("TEMOS, held-out phrasings, 1 sample", compute_metrics(pairs_of(held)), skating(held), held_acc, -1);
+    add_row("baseline: static mean pose", compute_metrics(pairs_of(stat)), skating(stat), accuracy(stat), 0.0);
+    add_row("baseline: random same-label train motion", compute_metrics(pairs_of(retr)), skating(retr), accuracy(retr),
+            N >= 2 ? mean_of(div_real) : -1);
+
+    std::ostringstream header;
+    header << "temos-viz eval: " << split_name(o.split) << " split, " << clips.size() << " clips (" << frames
+           << " frames at 12.5 fps), " << N << " samples per text, seed " << o.seed << "\nmodel: " << model->summary();
+    std::ostringstream checks;
+    const EvalRow& g = r.rows[1];
+    const EvalRow& st = r.rows[r.rows.size() - 2];
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "checks: APE root %.3f vs static mean %.3f (%s); APE mean local %.3f vs %.3f (%s); action accuracy "
+                  "generated/real: test sentences %.3f/%.3f = %.2f, held-out phrasings %.3f/%.3f = %.2f (>= 0.80: %s, %s)\n",
+                  g.ape.root, st.ape.root, g.ape.root < st.ape.root ? "better" : "NOT better", g.ape.mean_local,
+                  st.ape.mean_local, g.ape.mean_local < st.ape.mean_local ? "better" : "NOT better", gen_acc,
+                  r.real_accuracy, gen_acc / std::max(r.real_accuracy, 1e-9), held_acc, r.real_accuracy,
+                  held_acc / std::max(r.real_accuracy, 1e-9), gen_acc >= 0.8 * r.real_accuracy ? "yes" : "NO",
+                  held_acc >= 0.8 * r.real_accuracy ? "yes" : "NO");
+    checks << line;
+    std::snprintf(line, sizeof line,
+                  "notes: metres (MMM units / 1000), compared at 12.5 fps over the ground-truth length; diversity = mean "
+                  "pairwise distance of the %d samples of a text (baseline row: %d random same-label motions); action "
+                  "accuracy by a 1-D conv recogniser trained on real train motions (%.0f s); %.0f s in total\n",
+                  N, N, rec.train_seconds(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    checks << line;
+    r.table = render_table(r, header.str(), false) + checks.str();
+    if (!o.markdown.empty()) write_file_atomically(o.markdown, render_table(r, header.str(), true) + "\n" + checks.str());
+    return r;
+}
+
+}  // namespace tv

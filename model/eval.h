@@ -1,0 +1,68 @@
+// eval.h: the evaluation of a model bundle on a split of the Bandai Namco data (torch-free API).
+//
+// Used by `temos-viz eval` (app/train_cli.cpp), the model card (assets/MODEL_CARD.md holds the table
+// this prints for the committed model) and the training smoke test.
+//
+// Protocol (shared/reference/temos.md sec. 6, with Bandai clips in place of KIT):
+//   - each clip of the split gets ONE test sentence (a random training phrasing of its content and
+//     style, fixed by the seed) and ONE held-out phrasing (model/sentences.h, never seen in training);
+//   - generation uses the ground-truth duration (12.5 fps); APE/AVE compare at 12.5 fps, the rate of
+//     both the model and our ground truth (no x8 upsampling: the Bandai ground truth was decimated to
+//     12.5 fps by the importer, so comparing at 100 Hz would only interpolate both);
+//   - rows: one random sample per text (sample 0 of seed S), and average / best / worst over N
+//     samples (best and worst chosen per clip by root APE), for test sentences; the one-sample row
+//     for held-out phrasings; two baselines: the static mean pose (the train-split mean feature
+//     vector repeated, i.e. a body standing still at the origin) and a random TRAIN motion with the
+//     same content label (cut or held at its last frame to the ground-truth length);
+//   - diversity: the mean pairwise distance between the N samples of a text (motion/metrics.h),
+//     averaged over texts; the same measure over N random same-label training motions for reference;
+//   - foot skating ratio (motion/foot_contact.h) of generated, real and baseline motions;
+//   - semantic correctness: the action recogniser (model/recognizer.h), trained on the TRAIN split's
+//     real motions (and mirrors), classifies the content label; its accuracy on the real motions of
+//     the split, on motions generated from the test sentences and from the held-out phrasings, and
+//     on the baselines.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "model/dataset.h"
+#include "motion/metrics.h"
+
+namespace tv {
+
+struct EvalOptions {
+    std::string model;       // bundle dir
+    std::string data;        // Bandai folder(s)
+    std::string cache;       // dataset cache ("" : default)
+    Split split = Split::kTest;
+    int samples = 10;
+    long long seed = 0;
+    int threads = 2;
+    int limit = 0;           // 0: every clip of the split
+    std::string markdown;    // also write the table here ("" : no)
+    std::string command_line;
+};
+
+// One row of the table.
+struct EvalRow {
+    std::string name;
+    MetricColumns ape, ave;
+    double foot_skating = 0;
+    double accuracy = -1;    // recogniser accuracy; -1: not applicable
+    double diversity = -1;   // -1: not applicable
+};
+
+struct EvalReport {
+    std::vector<EvalRow> rows;
+    double real_accuracy = 0;
+    double real_foot_skating = 0;
+    double recogniser_train_seconds = 0;
+    int clips = 0;
+    std::string table;       // what `temos-viz eval` prints
+};
+
+// Runs the whole evaluation. Throws InputError for a bad bundle or data.
+EvalReport evaluate_model(const EvalOptions& options, const std::function<void(const std::string&)>& log);
+
+}  // namespace tv

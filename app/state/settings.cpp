@@ -55,6 +55,7 @@ std::string settings_to_json(const GuiSettings& s) {
     j["strip_steps"] = s.strip_steps;
     j["last_dir"] = s.last_dir;
     j["model_dir"] = s.model_dir;
+    j["window"] = {s.window_width, s.window_height};
     j["history"] = s.history.to_json();
     return j.dump(2) + "\n";
 }
@@ -91,6 +92,11 @@ GuiSettings settings_from_json(const std::string& text, std::string* error) {
     read(j, "strip_steps", s.strip_steps);
     read(j, "last_dir", s.last_dir);
     read(j, "model_dir", s.model_dir);
+    if (j.contains("window") && j["window"].is_array() && j["window"].size() == 2 && j["window"][0].is_number_integer() &&
+        j["window"][1].is_number_integer()) {
+        s.window_width = std::clamp(j["window"][0].get<int>(), 640, 8192);
+        s.window_height = std::clamp(j["window"][1].get<int>(), 400, 8192);
+    }
     if (j.contains("history")) s.history.from_json(j["history"]);
     s.speed = std::clamp(s.speed, 0.25f, 4.0f);
     s.strip_steps = std::clamp(s.strip_steps, 2, 16);

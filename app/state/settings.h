@@ -30,6 +30,8 @@ struct GuiSettings {
     int strip_steps = 5;
     std::string last_dir;         // file dialog's starting folder
     std::string model_dir;        // last model chosen in the window (empty: the default model)
+    int window_width = 1280;      // the window's size at the last exit
+    int window_height = 720;
     PromptHistory history;
 };
 

@@ -116,6 +116,8 @@ TEST(Settings, RoundTripThroughTheConfigFolder) {
     s.interp_b_file = true;
     s.interp_b = "/tmp/x.bvh";
     s.history.push(s.request);
+    s.window_width = 1600;
+    s.window_height = 900;
     save_settings(dir, s);
     std::string error;
     const GuiSettings back = load_settings(dir, &error);
@@ -128,6 +130,8 @@ TEST(Settings, RoundTripThroughTheConfigFolder) {
     EXPECT_TRUE(back.interp_b_file);
     EXPECT_EQ(back.interp_b, "/tmp/x.bvh");
     EXPECT_EQ(back.history.size(), 1);
+    EXPECT_EQ(back.window_width, 1600);
+    EXPECT_EQ(back.window_height, 900);
 }
 
 TEST(Settings, MissingFileGivesDefaultsAndBadFileSaysSo) {

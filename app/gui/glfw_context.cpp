@@ -1,0 +1,73 @@
+// glfw_context.cpp: see glfw_context.h. The only GUI file that includes GLFW's header together
+// with a context; GLFW_INCLUDE_NONE keeps the system GL/gl.h out, the loader is glad's.
+#include "app/gui/glfw_context.h"
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <stdexcept>
+
+namespace tv {
+
+namespace {
+
+std::string last_glfw_error() {
+    const char* description = nullptr;
+    glfwGetError(&description);
+    return description ? description : "unknown GLFW error";
+}
+
+int g_open_windows = 0;
+
+}  // namespace
+
+std::unique_ptr<GlfwContext> GlfwContext::open(const WindowOptions& options) {
+    if (g_open_windows == 0 && !glfwInit())
+        throw std::runtime_error("cannot open a window: " + last_glfw_error() +
+                                 " (no display? use --headless, or run under xvfb-run)");
+    glfwDefaultWindowHints();
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, options.resizable ? GLFW_TRUE : GLFW_FALSE);
+    glfwWindowHint(GLFW_SAMPLES, 0);  // the viewport renders into its own FBO; the window needs none
+    GLFWwindow* window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
+    if (!window) {
+        const std::string message = last_glfw_error();
+        if (g_open_windows == 0) glfwTerminate();
+        throw std::runtime_error("cannot create an OpenGL 3.3 core window: " + message);
+    }
+    ++g_open_windows;
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(options.vsync ? 1 : 0);
+    return std::unique_ptr<GlfwContext>(new GlfwContext(window));
+}
+
+GlfwContext::~GlfwContext() {
+    glfwDestroyWindow(window_);
+    if (--g_open_windows == 0) glfwTerminate();
+}
+
+void GlfwContext::make_current() { glfwMakeContextCurrent(window_); }
+
+GlProcLoader GlfwContext::proc_loader() const {
+    // GLFWglproc and tv::GlProc are both `void (*)()`.
+    return reinterpret_cast<GlProcLoader>(&glfwGetProcAddress);
+}
+
+bool GlfwContext::should_close() const { return glfwWindowShouldClose(window_) != 0; }
+void GlfwContext::request_close() { glfwSetWindowShouldClose(window_, GLFW_TRUE); }
+void GlfwContext::swap_buffers() { glfwSwapBuffers(window_); }
+
+void GlfwContext::wait_events(double timeout_seconds) {
+    if (timeout_seconds <= 0.0) glfwPollEvents();
+    else glfwWaitEventsTimeout(timeout_seconds);
+}
+
+void GlfwContext::set_size(int width, int height) { glfwSetWindowSize(window_, width, height); }
+void GlfwContext::framebuffer_size(int* width, int* height) const { glfwGetFramebufferSize(window_, width, height); }
+void GlfwContext::window_size(int* width, int* height) const { glfwGetWindowSize(window_, width, height); }
+void GlfwContext::set_title(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
+
+}  // namespace tv

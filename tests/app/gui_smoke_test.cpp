@@ -1,0 +1,203 @@
+// The real window under xvfb-run: the app is driven by a --gui-script (type a prompt, generate,
+// wait for the worker, move the timeline and the interpolation slider, screenshot, quit), and the
+// test checks the exit code, that the samples were generated and shown, and the screenshot against
+// a golden image.
+//
+// Model: the shipped default model (assets/default-model) when it exists; otherwise a random-weights
+// bundle of the official architecture made with the project's Python tools (tools/temos_reference.py
+// + tools/convert_temos_checkpoint.py, Debian's python3-torch), cached between runs. Each model has
+// its own golden. Skips with a message when xvfb-run (or, for the fallback, python3-torch) is absent.
+//
+// Goldens: tests/app/gui_goldens/smoke_<model>.png, with the GL renderer string that made them in
+// smoke_<model>.renderer.txt. UPDATE_GOLDENS=1 rewrites them. On a mismatch the actual, expected and
+// diff images are written next to the test output.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "motion/file_io.h"
+#include "renderer/offscreen.h"
+#include "tests/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace tv {
+namespace {
+
+bool have_program(const std::string& name) { return test::run_command("command -v " + name + " >/dev/null") == 0; }
+
+std::string default_model() {
+    const std::string dir = std::string(TEMOS_VIZ_SOURCE_DIR) + "/assets/default-model";
+    return fs::exists(dir + "/config.json") ? dir : "";
+}
+
+// A random bundle of the official architecture, made once per machine (about 30 s) and reused.
+std::string random_bundle(std::string* why_not) {
+    const fs::path root = fs::temp_directory_path() / "temos-viz-gui-test-model";
+    const fs::path bundle = root / "bundle";
+    if (fs::exists(bundle / "config.json")) return bundle.string();
+    if (test::run_command("/usr/bin/python3 -c 'import torch' >/dev/null") != 0) {
+        *why_not = "no default model and /usr/bin/python3 has no torch to make a random one";
+        return "";
+    }
+    const std::string src = TEMOS_VIZ_SOURCE_DIR;
+    const std::string vocab = test::shared_data_dir().empty() ? src + "/../shared/data/fixtures/bert/vocab.txt"
+                                                              : test::shared_data_dir() + "/fixtures/bert/vocab.txt";
+    if (!fs::exists(vocab)) {
+        *why_not = "no default model, and no DistilBERT vocab.txt for a random one (" + vocab + ")";
+        return "";
+    }
+    fs::remove_all(root);
+    fs::create_directories(root);
+    const std::string rel = (root / "release").string();
+    std::string out;
+    const std::string cmd = "/usr/bin/python3 " + src + "/tools/temos_reference.py checkpoint --out " + rel + " --seed 1234 && " +
+                            "/usr/bin/python3 " + src + "/tools/convert_temos_checkpoint.py --run " + rel +
+                            "/pretrained_models/kit-mmm-xyz/3l49g7hv --stats " + rel +
+                            "/deps/transforms/joints2jfeats/rifke/kit-mmm-xyz --vocab " + vocab + " --out " +
+                            (root / "bundle.tmp").string();
+    if (test::run_command(cmd, &out) != 0) {
+        *why_not = "could not make a random bundle: " + out;
+        return "";
+    }
+    fs::remove_all(rel);  // the fake release is only an input of the converter
+    fs::rename(root / "bundle.tmp", bundle);
+    return bundle.string();
+}
+
+struct Diff {
+    double failing_fraction = 0;  // pixels with a channel off by more than kChannelTolerance
+    double mean_abs = 0;          // over all channels, in 1/255
+    Image diff;
+};
+
+// Text is drawn by the same ImGui build with the same font atlas on the same rasteriser, so glyphs
+// match exactly; what may move is antialiased edges of text and capsules by a pixel when a value
+// shifts in the last decimal (e.g. a fact of 1.0000001 vs 1). 24/255 per channel ignores soft edge
+// changes; 1.5 % of pixels allows a few glyph-width shifts (one line of text ~0.4 %) but not a
+// missing panel, a missing skeleton (~3 %) or a different layout.
+constexpr int kChannelTolerance = 24;
+constexpr double kMaxFailingFraction = 0.015;
+constexpr double kMaxMeanAbs = 2.0;
+
+Diff compare(const Image& a, const Image& b) {
+    Diff d;
+    d.diff.width = a.width;
+    d.diff.height = a.height;
+    d.diff.rgb.assign(a.rgb.size(), 0);
+    size_t failing = 0;
+    double sum = 0;
+    for (size_t p = 0; p < a.rgb.size() / 3; ++p) {
+        int worst = 0;
+        for (int c = 0; c < 3; ++c) {
+            const int delta = std::abs(int(a.rgb[p * 3 + c]) - int(b.rgb[p * 3 + c]));
+            worst = std::max(worst, delta);
+            sum += delta;
+        }
+        if (worst > kChannelTolerance) {
+            ++failing;
+            d.diff.rgb[p * 3] = 255;
+        } else {
+            d.diff.rgb[p * 3 + 1] = static_cast<std::uint8_t>(std::min(255, worst * 8));
+        }
+    }
+    d.failing_fraction = static_cast<double>(failing) / static_cast<double>(a.rgb.size() / 3);
+    d.mean_abs = sum / static_cast<double>(a.rgb.size());
+    return d;
+}
+
+std::string line_after(const std::string& text, const std::string& prefix) {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
+    return "";
+}
+
+TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
+    if (!have_program("xvfb-run") || !have_program("Xvfb")) GTEST_SKIP() << "skipped: xvfb-run/Xvfb not installed (apt-get install xvfb xauth)";
+    std::string model = default_model(), why_not;
+    const std::string model_name = model.empty() ? "random" : "default";
+    if (model.empty()) model = random_bundle(&why_not);
+    if (model.empty()) GTEST_SKIP() << "skipped: " << why_not;
+
+    const std::string dir = test::make_temp_dir("gui_smoke");
+    const std::string shot = dir + "/smoke.png";
+    std::ofstream(dir + "/smoke.script") << "# the smoke test of tests/app/gui_smoke_test.cpp\n"
+                                            "size 1280 720\n"
+                                            "wait 120\n"
+                                            "prompt a person walks forward and waves\n"
+                                            "samples 3\n"
+                                            "seed 7\n"
+                                            "duration 4\n"
+                                            "generate\n"
+                                            "wait 120\n"
+                                            "expect_samples 3\n"
+                                            "frame 30\n"
+                                            "interp_a a person walks forward\n"
+                                            "interp_b a person jumps\n"
+                                            "interp_alpha 0.5\n"
+                                            "wait 120\n"
+                                            "expect_samples 4\n"
+                                            "frames 3\n"
+                                            "screenshot " + shot + "\n"
+                                            "quit\n";
+    std::string out;
+    const std::string cmd = "XDG_CONFIG_HOME=" + dir + "/config xvfb-run -a -s '-screen 0 1280x720x24' " +
+                            std::string(TEMOS_VIZ_BINARY) + " --model " + model + " --gui-script " + dir + "/smoke.script";
+    const int code = test::run_command(cmd, &out);
+    ASSERT_EQ(code, 0) << out;
+    EXPECT_EQ(line_after(out, "gui-script: samples on screen: "), "4") << out;
+    ASSERT_TRUE(fs::exists(shot)) << out;
+    EXPECT_FALSE(fs::exists(dir + "/config/temos-viz/settings.json")) << "a script must not write the user's settings";
+
+    const Image actual = decode_png(read_file(shot), shot);
+    ASSERT_EQ(actual.width, 1280);
+    ASSERT_EQ(actual.height, 720);
+    const std::string renderer = line_after(out, "gui-script: gl: ");
+    const std::string golden = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tests/app/gui_goldens/smoke_" + model_name + ".png";
+    const std::string golden_renderer = golden.substr(0, golden.size() - 4) + ".renderer.txt";
+    const char* update = std::getenv("UPDATE_GOLDENS");
+    if (update && std::string(update) == "1") {
+        write_file_atomically(golden, read_file(shot));
+        write_file_atomically(golden_renderer, renderer + "\n");
+        GTEST_SKIP() << "golden rewritten: " << golden;
+    }
+    ASSERT_TRUE(fs::exists(golden)) << "no golden " << golden << " (run with UPDATE_GOLDENS=1 to create it)";
+    std::string expected_renderer = read_file(golden_renderer);
+    while (!expected_renderer.empty() && std::isspace(static_cast<unsigned char>(expected_renderer.back()))) expected_renderer.pop_back();
+    if (expected_renderer != renderer)
+        ADD_FAILURE() << "GL RENDERER MISMATCH: golden made with '" << expected_renderer << "', this run uses '" << renderer
+                      << "'. Goldens are pinned to Debian's Mesa llvmpipe; pixel differences below may come from that.";
+    const Image expected = decode_png(read_file(golden), golden);
+    ASSERT_EQ(expected.width, actual.width);
+    ASSERT_EQ(expected.height, actual.height);
+    const Diff d = compare(actual, expected);
+    if (d.failing_fraction > kMaxFailingFraction || d.mean_abs > kMaxMeanAbs) {
+        write_png(dir + "/actual.png", actual);
+        write_png(dir + "/expected.png", expected);
+        write_png(dir + "/diff.png", d.diff);
+        ADD_FAILURE() << "screenshot differs from " << golden << ": " << d.failing_fraction * 100 << " % of pixels off by more than "
+                      << kChannelTolerance << "/255 (max " << kMaxFailingFraction * 100 << " %), mean " << d.mean_abs
+                      << "/255 (max " << kMaxMeanAbs << "); actual, expected and diff in " << dir;
+    }
+}
+
+TEST(GuiSmoke, BadScriptIsAnInputError) {
+    if (!have_program("xvfb-run")) GTEST_SKIP() << "skipped: xvfb-run not installed";
+    const std::string dir = test::make_temp_dir("gui_bad_script");
+    std::ofstream(dir + "/bad.script") << "prompt a person walks\nfly away\n";
+    std::string out;
+    const int code = test::run_command("XDG_CONFIG_HOME=" + dir + " xvfb-run -a " + std::string(TEMOS_VIZ_BINARY) +
+                                           " --gui-script " + dir + "/bad.script",
+                                       &out);
+    EXPECT_EQ(code, 2) << out;
+    EXPECT_NE(out.find("bad.script:2: unknown command 'fly'"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace tv

@@ -67,13 +67,16 @@ std::string format_motion_info(const Motion& motion) {
             lo = glm::min(lo, q);
             hi = glm::max(hi, q);
         }
+        lo += glm::vec3(0.0f);  // -0 -> +0, so an edge on an axis prints as +0.000
+        hi += glm::vec3(0.0f);
         line(out, "bounding box:", format("x %+.3f .. %+.3f  y %+.3f .. %+.3f  z %+.3f .. %+.3f m", lo.x, hi.x, lo.y,
                                           hi.y, lo.z, hi.z));
         line(out, "extent:", format("%.3f x %.3f x %.3f m (display frame, 1/640 m per unit)", hi.x - lo.x,
                                     hi.y - lo.y, hi.z - lo.z));
         line(out, "stature:", format("%.2f m (estimated from the head height)", estimate_stature_m(motion)));
         const double skate = foot_skating_ratio(motion);
-        line(out, "foot skating:", format("%.3f (%.1f%% of frames with a sliding foot)", skate, 100.0 * skate));
+        line(out, "foot skating:", format("%.3f (%.1f%% of frames have a heel/toe below 5 cm moving over 2.5 cm per 1/12.5 s)",
+                                          skate, 100.0 * skate));
     }
     return out;
 }

@@ -1,0 +1,128 @@
+// End-to-end tests of `temos-viz --headless --motion FILE --info` (the import side of issue 2):
+// on a real Bandai Namco walk the printed source duration equals the BVH header (Frames x Frame
+// Time) and the stature at display scale is 1.4..1.9 m; bad motion files exit 2 with one line
+// naming the file (and line), and nothing is written when an export was asked for.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+
+#include <gtest/gtest.h>
+
+#include "motion/bvh.h"
+#include "motion/file_io.h"
+#include "motion/npy.h"
+#include "tests/test_support.h"
+
+namespace tv {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kBinary = TEMOS_VIZ_BINARY;
+
+int run(const std::string& args, std::string* output) { return test::run_command(kBinary + " --headless " + args, output); }
+
+class CliInfo : public ::testing::Test {
+protected:
+    void SetUp() override {
+        if (!fs::exists(kBinary)) GTEST_SKIP() << "skipped: " << kBinary << " not built";
+        dir = test::make_temp_dir("cli-info");
+    }
+    std::string dir;
+};
+
+double number_after(const std::string& text, const std::string& pattern) {
+    std::smatch m;
+    if (!std::regex_search(text, m, std::regex(pattern))) return NAN;
+    return std::stod(m[1].str());
+}
+
+TEST_F(CliInfo, BandaiWalkDurationAndStature) {
+    const std::string data = test::bandai_data_dir(1);
+    TV_REQUIRE_DATA(data, "Bandai Namco dataset 1");
+    for (const char* clip : {"dataset-1_walk_normal_001.bvh", "dataset-1_walk_proud_001.bvh", "dataset-1_walk_old_001.bvh"}) {
+        SCOPED_TRACE(clip);
+        const std::string path = data + "/" + clip;
+        std::string out;
+        ASSERT_EQ(run("--motion " + path + " --info", &out), 0) << out;
+        std::printf("%s", out.c_str());
+        const BvhMotion header = read_bvh(path);
+        // "source frames: 195 at 30 fps = 6.500 s"
+        EXPECT_EQ(number_after(out, R"(source frames:\s+(\d+) at)"), header.frames) << out;
+        EXPECT_NEAR(number_after(out, R"(source frames:.*= ([0-9.]+) s)"), header.frames * header.frame_time, 0.0005) << out;
+        // The 12.5-fps motion covers the same time span, less than one output frame shorter.
+        const double duration = number_after(out, R"(duration:\s+([0-9.]+) s)");
+        EXPECT_LE(duration, (header.frames - 1) * header.frame_time + 1e-3) << out;
+        EXPECT_GT(duration, (header.frames - 1) * header.frame_time - 0.08 - 1e-3) << out;
+        EXPECT_EQ(number_after(out, R"(frames:\s+(\d+) at 12.5 fps)"),
+                  std::floor((header.frames - 1) * header.frame_time * 12.5 + 1e-6) + 1) << out;
+        const double stature = number_after(out, R"(stature:\s+([0-9.]+) m)");
+        EXPECT_GE(stature, 1.4) << out;
+        EXPECT_LE(stature, 1.9) << out;
+        EXPECT_FALSE(std::isnan(number_after(out, R"(foot skating:\s+([0-9.]+))"))) << out;
+        EXPECT_NE(out.find("joints:        21"), std::string::npos) << out;
+    }
+}
+
+TEST_F(CliInfo, CmuClip) {
+    const std::string data = test::shared_data_dir();
+    TV_REQUIRE_DATA(data, "shared data (CMU fixtures)");
+    std::string out;
+    ASSERT_EQ(run("--motion " + data + "/fixtures/cmu/131_02.bvh --info", &out), 0) << out;
+    EXPECT_NE(out.find("source frames: 1247 at 120 fps = 10.392 s"), std::string::npos) << out;
+    const double stature = number_after(out, R"(stature:\s+([0-9.]+) m)");
+    EXPECT_GE(stature, 1.4) << out;
+    EXPECT_LE(stature, 1.9) << out;
+}
+
+// Bad motion files: exit 2, a single line naming the file (and the line for BVH), and no output
+// file left behind when --export was requested too.
+TEST_F(CliInfo, BadInputExitsTwoAndWritesNothing) {
+    const std::string header =
+        "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n}\n";
+    struct Case {
+        const char* name;
+        std::string content;
+        std::string expect;  // part of the message after the path
+    };
+    const std::vector<Case> cases = {
+        {"truncated.bvh", header + "MOTION\nFrames: 3\nFrame Time: 0.1\n1 2 3\n", ":10: file truncated"},
+        {"nomotion.bvh", header, ":6: missing MOTION"},
+        {"count.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n", ":10: frame 1: expected 3 values"},
+        {"text.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 two 3\n", ":10: value 2 of frame 1 is not a number"},
+        {"nan.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 NaN 3\n", ":10: value 2 of frame 1 is not finite"},
+        {"zero.bvh", header + "MOTION\nFrames: 0\nFrame Time: 0.1\n", ":8: zero frames"},
+        {"channel.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 1 Qrotation\n}\n", ":5: unknown channel"},
+        {"brace.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\nMOTION\n", ":6: unclosed '{'"},
+        {"skeleton.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n", ": unknown BVH skeleton"},
+        {"junk.npy", "this is not numpy", ": NPY"},
+        {"shape.npy", "", ": NPY field 'shape'"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        const std::string path = dir + "/" + c.name;
+        if (std::string(c.name) == "shape.npy") {
+            NpyArray wrong;  // a valid float32 array of the wrong shape (5, 3)
+            wrong.shape = {5, 3};
+            wrong.data.assign(15, 1.0);
+            write_npy_file(path, wrong, NpyDtype::kFloat32);
+        } else {
+            write_file_atomically(path, c.content);
+        }
+        std::string out;
+        EXPECT_EQ(run("--motion " + path + " --info", &out), 2) << out;
+        EXPECT_NE(out.find(path + c.expect), std::string::npos) << out;
+        EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+        const std::string exported = dir + "/out.npy";
+        EXPECT_EQ(run("--motion " + path + " --export " + exported, &out), 2) << out;
+        EXPECT_FALSE(fs::exists(exported)) << out;
+    }
+    std::string out;
+    EXPECT_EQ(run("--motion " + dir + "/missing.bvh --info", &out), 2) << out;
+    EXPECT_NE(out.find(dir + "/missing.bvh"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace tv

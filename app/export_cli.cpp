@@ -12,6 +12,7 @@
 // combination or output path fails at once (exit 2) and nothing is written.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "app/commands.h"
@@ -110,6 +111,8 @@ void print_fk_summary(const std::string& path, size_t motions, const std::vector
 void check_export_request(const CliParams& params) {
     const std::string& path = params.export_path;
     const std::string ext = file_extension(path);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) check_output_path(path);  // "is a directory", not "no extension"
     if (ext != ".npy" && ext != ".glb" && ext != ".gltf" && ext != ".bvh")
         throw InputError("--export " + path + ": unknown extension '" + ext + "' (use .npy, .glb, .gltf or .bvh)");
     if (params.export_features && ext != ".npy")

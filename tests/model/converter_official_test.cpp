@@ -1,0 +1,95 @@
+// End-to-end test of tools/convert_temos_checkpoint.py on a fake official release: random weights
+// of the full kit-mmm-xyz architecture under the official names, written by
+// tools/temos_reference.py as a Lightning-style last.ckpt with a pickled object of a class that
+// does not exist at load time. The bundle must hold exactly the tensors the network expects
+// (model/temos_net.h), with the checkpoint's values. Needs Debian's /usr/bin/python3 with
+// python3-torch: the test skips with a message when it is missing (the rest of the suite does not need Python).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "model/bundle.h"
+#include "model/temos_net.h"
+#include "motion/error.h"
+#include "motion/file_io.h"
+#include "tests/test_support.h"
+
+namespace {
+
+const std::string kPython = "/usr/bin/python3";
+const std::string kTools = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tools";
+
+bool have_torch() {
+    static const int rc = tv::test::run_command(kPython + " -c 'import torch'");
+    return rc == 0;
+}
+
+#define REQUIRE_TORCH()                                                                      \
+    do {                                                                                     \
+        if (!have_torch())                                                                   \
+            GTEST_SKIP() << "skipped: " << kPython << " with python3-torch not available " \
+                         << "(apt-get install python3-torch)";                               \
+    } while (0)
+
+std::string vocab_path() {
+    const std::string data = tv::test::shared_data_dir();
+    return data.empty() ? "" : data + "/fixtures/bert/vocab.txt";
+}
+
+// The whole official architecture: every tensor the network expects, nothing else, values intact.
+TEST(ConverterOfficial, FakeOfficialReleaseGivesACompleteBundle) {
+    REQUIRE_TORCH();
+    const std::string vocab = vocab_path();
+    TV_REQUIRE_DATA(vocab, "BERT vocab.txt");
+    const std::string dir = tv::test::make_temp_dir("official");
+    const std::string names[] = {"motiondecoder.final_layer.weight", "textencoder.mu_token",
+                                 "textencoder.text_model.transformer.layer.5.ffn.lin2.bias"};
+    // One Python process (torch imports are slow): write the fake release, run the converter's
+    // main() on it, then print sums of a few tensors of the original checkpoint.
+    const std::string script = dir + "/drive.py";
+    tv::write_file_atomically(script, R"(
+import sys, types
+dir, tools, vocab = sys.argv[1:4]
+sys.path.insert(0, tools)
+import temos_reference as r, convert_temos_checkpoint as c
+r.make_checkpoint(types.SimpleNamespace(out=dir, seed=1234))
+run = dir + "/pretrained_models/kit-mmm-xyz/3l49g7hv"
+rc = c.main(["--run", run, "--stats", dir + "/deps/transforms/joints2jfeats/rifke/kit-mmm-xyz",
+             "--vocab", vocab, "--out", dir + "/bundle"])
+if rc:
+    sys.exit(rc)
+sd = r.load_checkpoint_state(run + "/checkpoints/last.ckpt")
+print("SUMS", " ".join(repr(float(sd[n].double().sum())) for n in sys.argv[4:]))
+)");
+    std::string out;
+    ASSERT_EQ(tv::test::run_command(kPython + " " + script + " " + dir + " " + kTools + " " + vocab + " " +
+                                        names[0] + " " + names[1] + " " + names[2],
+                                    &out),
+              0)
+        << out;
+    const tv::ModelBundle b = tv::load_bundle(dir + "/bundle");
+    const tv::TemosArch arch = tv::temos_arch_from_config(b.config);
+    EXPECT_NO_THROW(tv::check_tensors(b.weights, tv::temos_expected_tensors(arch)));
+    EXPECT_EQ(b.weights.tensors().size(), tv::temos_expected_tensors(arch).size());
+    std::int64_t params = 0;
+    for (const tv::TensorInfo& t : b.weights.tensors()) params += t.numel();
+    EXPECT_EQ(params, 16028736 + 66362880); // temos.md sec. 3: trainable + DistilBERT
+    EXPECT_NEAR(b.config.features.mean[0], 542.998f, 1e-3f);
+    EXPECT_NEAR(b.config.features.std[63], 35.8974f, 1e-4f);
+
+    // Values are the checkpoint's.
+    ASSERT_NE(out.find("SUMS "), std::string::npos) << out;
+    std::istringstream sums(out.substr(out.find("SUMS ") + 5));
+    for (const std::string& n : names) {
+        double expected = 0;
+        sums >> expected;
+        double sum = 0;
+        for (float v : b.weights.to_float32(b.weights.at(n))) sum += v;
+        EXPECT_NEAR(sum, expected, 1e-9 * (1.0 + std::abs(expected))) << n;
+    }
+}
+
+}  // namespace

@@ -132,7 +132,7 @@ Split parse_split(const std::string& name, const std::string& flag) {
     throw InputError(flag + ": expected train, val or test, got '" + name + "'");
 }
 
-uint64_t fnv1a64(const std::string& text) {
+uint64_t split_hash64(const std::string& text) {
     uint64_t h = 1469598103934665603ull;
     for (const unsigned char c : text) {
         h ^= c;
@@ -198,7 +198,7 @@ MotionDataset build_dataset(const std::vector<std::string>& folders, const Datas
     std::vector<Split> split(sources.size(), Split::kTrain);
     for (auto& [key, idx] : by_content) {
         std::sort(idx.begin(), idx.end(), [&](int a, int b) {
-            const uint64_t ha = fnv1a64(sources[a].stem), hb = fnv1a64(sources[b].stem);
+            const uint64_t ha = split_hash64(sources[a].stem), hb = split_hash64(sources[b].stem);
             return ha != hb ? ha < hb : sources[a].stem < sources[b].stem;
         });
         for (size_t r = 0; r < idx.size(); ++r) split[idx[r]] = split_for_rank(static_cast<int>(r));
@@ -285,7 +285,7 @@ MotionDataset build_dataset(const std::vector<std::string>& folders, const Datas
 }
 
 std::string dataset_source_signature(const std::vector<std::string>& folders) {
-    uint64_t h = fnv1a64("v" + std::to_string(kCacheVersion));
+    uint64_t h = split_hash64("v" + std::to_string(kCacheVersion));
     long long files = 0, bytes = 0;
     for (const auto& folder : folders) {
         std::vector<std::pair<std::string, uintmax_t>> entries;
@@ -296,7 +296,7 @@ std::string dataset_source_signature(const std::vector<std::string>& folders) {
                 entries.emplace_back(e.path().filename().string(), e.file_size());
         std::sort(entries.begin(), entries.end());
         for (const auto& [name, size] : entries) {
-            h ^= fnv1a64(name + ":" + std::to_string(size));
+            h ^= split_hash64(name + ":" + std::to_string(size));
             h *= 1099511628211ull;
             ++files;
             bytes += static_cast<long long>(size);

@@ -15,7 +15,7 @@
 //
 // Split rule (deterministic, stratified, documented in the model card): a group is one take, i.e. one
 // (dataset, content, style, take) BVH file together with its mirror. Within each (dataset, content),
-// groups are ordered by the 64-bit FNV-1a hash of their file stem; the group of rank r goes to TEST
+// groups are ordered by split_hash64 of their file stem (below); the group of rank r goes to TEST
 // when r % 10 == 3, to VAL when r % 10 == 7, else to TRAIN. So about 80/10/10 per content, every
 // content with at least one clip has a training clip, and the assignment of a file never depends on
 // which other files are present in other contents.
@@ -65,8 +65,11 @@ struct MotionDataset {
 
 // The split of one group under the rule above, given its rank within its (dataset, content).
 Split split_for_rank(int rank);
-// 64-bit FNV-1a hash (the split's ordering key).
-uint64_t fnv1a64(const std::string& text);
+// The split's ordering key: FNV-1a's xor-then-multiply by the 64-bit FNV prime 1099511628211, but
+// starting from 1469598103934665603, which is the standard FNV offset basis with its last digit
+// missing. It stays because the shipped default model's split was made with it; any fixed start
+// value gives an equally good deterministic ordering.
+uint64_t split_hash64(const std::string& text);
 
 struct DatasetBuildOptions {
     int min_frames = 10;

@@ -23,7 +23,7 @@ namespace {
 // Deterministic per-clip generator: the same clip gets the same sentences for a seed, whatever the
 // --limit or the order.
 std::mt19937_64 clip_rng(long long seed, const std::string& name, uint64_t salt) {
-    return std::mt19937_64(fnv1a64(name) ^ (static_cast<uint64_t>(seed) * 0x9E3779B97F4A7C15ULL) ^ salt);
+    return std::mt19937_64(split_hash64(name) ^ (static_cast<uint64_t>(seed) * 0x9E3779B97F4A7C15ULL) ^ salt);
 }
 
 // A motion held at its last frame (or cut) to exactly `frames` frames.

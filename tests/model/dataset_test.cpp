@@ -1,0 +1,142 @@
+// Tests of the training-set builder (model/dataset.h): the split rule, the cache, and the real
+// Bandai Namco data when it is available (labels, lengths, statistics, mirrors).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "model/dataset.h"
+#include "model/sentences.h"
+#include "motion/error.h"
+#include "tests/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace tv {
+namespace {
+
+std::string bandai_folder(int n) {
+    const std::string data = test::bandai_data_dir(n);
+    return data.empty() ? "" : fs::path(data).parent_path().string();
+}
+
+TEST(Dataset, SplitRuleIsEightyTenTen) {
+    int counts[3] = {0, 0, 0};
+    for (int r = 0; r < 1000; ++r) ++counts[static_cast<int>(split_for_rank(r))];
+    EXPECT_EQ(counts[0], 800);
+    EXPECT_EQ(counts[1], 100);
+    EXPECT_EQ(counts[2], 100);
+    // Small contents keep their first clips for training.
+    EXPECT_EQ(split_for_rank(0), Split::kTrain);
+    EXPECT_EQ(split_for_rank(1), Split::kTrain);
+    EXPECT_EQ(split_for_rank(2), Split::kTrain);
+    EXPECT_EQ(split_for_rank(3), Split::kTest);
+    EXPECT_EQ(split_for_rank(7), Split::kVal);
+    // The documented start value and one step of xor-multiply (pins the split of the shipped model).
+    EXPECT_EQ(split_hash64(""), 1469598103934665603ULL);
+    EXPECT_EQ(split_hash64("a"), (1469598103934665603ULL ^ 'a') * 1099511628211ULL);
+}
+
+TEST(Dataset, ParseSplitNamesTheFlag) {
+    EXPECT_EQ(parse_split("val"), Split::kVal);
+    try {
+        parse_split("testing", "--split");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("--split"), std::string::npos);
+    }
+}
+
+TEST(Dataset, RefusesFoldersWithoutBandaiData) {
+    const std::string dir = test::make_temp_dir("empty");
+    EXPECT_THROW(find_bandai_folders(dir), InputError);
+    EXPECT_THROW(find_bandai_folders(dir + "/missing"), InputError);
+    // A label index outside cfg/*.txt is an InputError naming the JSON file.
+    fs::create_directories(dir + "/B/cfg");
+    fs::create_directories(dir + "/B/data");
+    { std::ofstream(dir + "/B/cfg/content_label.txt") << "dataset-9_walk\n"; }
+    { std::ofstream(dir + "/B/cfg/style_label.txt") << "dataset-9_normal\n"; }
+    { std::ofstream(dir + "/B/data/dataset-9_walk_normal_001.bvh") << "HIERARCHY\n"; }
+    { std::ofstream(dir + "/B/data/dataset-9_walk_normal_001.json") << "{\"content\": 3, \"style\": 0}"; }
+    EXPECT_EQ(find_bandai_folders(dir).size(), 1u);
+    try {
+        build_dataset(find_bandai_folders(dir));
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("dataset-9_walk_normal_001.json"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Dataset, BandaiOneBuildsAndCaches) {
+    const std::string folder = bandai_folder(1);
+    TV_REQUIRE_DATA(folder, "Bandai Namco dataset 1");
+    const MotionDataset ds = build_dataset({folder});
+    EXPECT_EQ(ds.clips.size(), 174u);
+    std::map<std::string, std::set<Split>> splits_of;
+    for (const auto& c : ds.clips) {
+        EXPECT_EQ(c.dataset, 1);
+        EXPECT_GE(c.features.frames, 10);
+        EXPECT_LE(c.features.frames, 500);
+        EXPECT_EQ(c.mirrored.frames, c.features.frames);
+        EXPECT_NE(std::find(known_contents().begin(), known_contents().end(), c.content), known_contents().end());
+        EXPECT_NE(std::find(known_styles().begin(), known_styles().end(), c.style), known_styles().end());
+        splits_of[c.content].insert(c.split);
+        // The file name agrees with the JSON labels.
+        EXPECT_EQ(c.name.rfind("dataset-1_" + c.content + "_" + c.style + "_", 0), 0u) << c.name;
+    }
+    for (const auto& [content, splits] : splits_of) EXPECT_TRUE(splits.count(Split::kTrain)) << content;
+    EXPECT_TRUE(splits_of["walk"].count(Split::kTest));
+    const auto test_n = ds.split_indices(Split::kTest).size(), val_n = ds.split_indices(Split::kVal).size();
+    EXPECT_GT(test_n, 10u);
+    EXPECT_GT(val_n, 5u);
+    EXPECT_EQ(ds.split_indices(Split::kTrain).size() + test_n + val_n, 174u);
+    // Statistics: finite, positive std; the left/right pooling makes centre-line x means vanish and
+    // the root height is a standing adult's (about 540 MMM units).
+    for (int d = 0; d < kNumFeatures; ++d) {
+        EXPECT_TRUE(std::isfinite(ds.stats.mean[d]));
+        EXPECT_GT(ds.stats.std[d], 0.0f) << d;
+    }
+    EXPECT_NEAR(ds.stats.mean[1], 0.0, 1e-3);  // BP x'
+    EXPECT_GT(ds.stats.mean[0], 450);
+    EXPECT_LT(ds.stats.mean[0], 620);
+    // The mirror of a walk-left clip moves to the other side: its mean lateral velocity flips sign.
+    for (const auto& c : ds.clips)
+        if (c.content == "walk-left") {
+            double v = 0, vm = 0;
+            for (int t = 0; t < c.features.frames; ++t) v += c.features.at(t, kFeatVelX), vm += c.mirrored.at(t, kFeatVelX);
+            EXPECT_LT(v * vm, 0.0) << c.name;
+        }
+
+    // Cache round trip, and staleness detection through the signature.
+    const std::string dir = test::make_temp_dir("cache");
+    const std::string cache = dir + "/ds.bin";
+    save_dataset_cache(ds, cache);
+    const MotionDataset back = load_dataset_cache(cache);
+    ASSERT_EQ(back.clips.size(), ds.clips.size());
+    EXPECT_EQ(back.signature, dataset_source_signature({folder}));
+    for (size_t i = 0; i < ds.clips.size(); ++i) {
+        EXPECT_EQ(back.clips[i].name, ds.clips[i].name);
+        EXPECT_EQ(back.clips[i].split, ds.clips[i].split);
+        EXPECT_EQ(back.clips[i].features.values, ds.clips[i].features.values);
+        EXPECT_EQ(back.clips[i].mirrored.values, ds.clips[i].mirrored.values);
+    }
+    EXPECT_EQ(back.stats.mean, ds.stats.mean);
+    std::vector<std::string> lines;
+    const MotionDataset again = load_or_build_dataset(folder, cache, {}, [&](const std::string& s) { lines.push_back(s); });
+    ASSERT_FALSE(lines.empty());
+    EXPECT_NE(lines[0].find("loaded cache"), std::string::npos) << lines[0];
+    // A truncated cache is refused with its path, and load_or_build falls back to building.
+    {
+        std::string bytes;
+        { std::ifstream f(cache, std::ios::binary); bytes.assign(std::istreambuf_iterator<char>(f), {}); }
+        std::ofstream(cache, std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+    }
+    EXPECT_THROW(load_dataset_cache(cache), InputError);
+    EXPECT_EQ(load_or_build_dataset(folder, cache, {}).clips.size(), 174u);
+}
+
+}  // namespace
+}  // namespace tv

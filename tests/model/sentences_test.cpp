@@ -1,0 +1,119 @@
+// Tests of the label phrasings (model/sentences.h): coverage of both Bandai label sets, left/right
+// consistency under mirroring, held-out phrasings disjoint from the training ones, determinism.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "model/sentences.h"
+
+namespace tv {
+namespace {
+
+const std::vector<std::string> kBandaiContents = {
+    "walk", "walk-back", "walk-left", "walk-right", "run", "dash", "bow", "bye", "byebye", "call", "guide",
+    "respond", "punch", "kick", "slash", "dance-short", "walk-turn-left", "walk-turn-right", "wave-both-hands",
+    "wave-left-hand", "wave-right-hand", "raise-up-both-hands", "raise-up-left-hand", "raise-up-right-hand"};
+const std::vector<std::string> kBandaiStyles = {
+    "active", "angry", "childish", "chimpira", "feminine", "giant", "happy", "masculinity", "musical", "normal",
+    "not-confident", "old", "proud", "sad", "tired", "elderly", "exhausted", "masculine", "youthful"};
+
+TEST(Sentences, CoversEveryBandaiLabel) {
+    for (const auto& c : kBandaiContents)
+        EXPECT_NE(std::find(known_contents().begin(), known_contents().end(), c), known_contents().end()) << c;
+    for (const auto& s : kBandaiStyles)
+        EXPECT_NE(std::find(known_styles().begin(), known_styles().end(), s), known_styles().end()) << s;
+    std::mt19937_64 rng(1);
+    EXPECT_THROW(random_sentence("moonwalk", "normal", PhrasingSet::kTrain, rng), std::invalid_argument);
+    EXPECT_THROW(random_sentence("walk", "robotic", PhrasingSet::kTrain, rng), std::invalid_argument);
+}
+
+TEST(Sentences, StripsDatasetPrefix) {
+    EXPECT_EQ(strip_dataset_prefix("dataset-2_walk-turn-left"), "walk-turn-left");
+    EXPECT_EQ(strip_dataset_prefix("dataset-1_not-confident"), "not-confident");
+    EXPECT_EQ(strip_dataset_prefix("walk"), "walk");
+}
+
+TEST(Sentences, MirrorContentSwapsSides) {
+    EXPECT_EQ(mirror_content("walk-left"), "walk-right");
+    EXPECT_EQ(mirror_content("walk-right"), "walk-left");
+    EXPECT_EQ(mirror_content("walk-turn-left"), "walk-turn-right");
+    EXPECT_EQ(mirror_content("wave-right-hand"), "wave-left-hand");
+    EXPECT_EQ(mirror_content("raise-up-left-hand"), "raise-up-right-hand");
+    EXPECT_EQ(mirror_content("wave-both-hands"), "wave-both-hands");
+    EXPECT_EQ(mirror_content("walk"), "walk");
+    for (const auto& c : known_contents()) EXPECT_EQ(mirror_content(mirror_content(c)), c);
+}
+
+TEST(Sentences, SwapLeftRightWholeWordsOnly) {
+    EXPECT_EQ(swap_left_right("a person waves the left hand, then the right"), "a person waves the right hand, then the left");
+    EXPECT_EQ(swap_left_right("Left then RIGHT"), "Right then LEFT");
+    EXPECT_EQ(swap_left_right("leftover rights bright"), "leftover rights bright");
+    EXPECT_EQ(swap_left_right(""), "");
+}
+
+TEST(Sentences, MirroredSentencesBelongToTheMirroredContent) {
+    for (const auto& c : known_contents())
+        for (const auto& s : known_styles())
+            for (PhrasingSet set : {PhrasingSet::kTrain, PhrasingSet::kHeldOut}) {
+                const auto mine = all_sentences(c, s, set);
+                const auto theirs = all_sentences(mirror_content(c), s, set);
+                ASSERT_FALSE(mine.empty()) << c << " " << s;
+                for (const auto& sentence : mine)
+                    EXPECT_TRUE(std::binary_search(theirs.begin(), theirs.end(), swap_left_right(sentence)))
+                        << c << ": '" << sentence << "'";
+            }
+}
+
+TEST(Sentences, SidedContentsSayTheirSide) {
+    for (const auto& s : known_styles())
+        for (const auto& sentence : all_sentences("wave-left-hand", s, PhrasingSet::kTrain)) {
+            const auto words = split_words(sentence);
+            EXPECT_NE(std::find(words.begin(), words.end(), "left"), words.end()) << sentence;
+            EXPECT_EQ(std::find(words.begin(), words.end(), "right"), words.end()) << sentence;
+        }
+}
+
+TEST(Sentences, HeldOutPhrasingsNeverOccurInTraining) {
+    std::set<std::string> train, held;
+    for (const auto& c : known_contents())
+        for (const auto& s : known_styles()) {
+            for (const auto& x : all_sentences(c, s, PhrasingSet::kTrain)) train.insert(x);
+            for (const auto& x : all_sentences(c, s, PhrasingSet::kHeldOut)) held.insert(x);
+        }
+    EXPECT_GT(train.size(), 1000u);
+    EXPECT_GT(held.size(), 100u);
+    for (const auto& h : held) EXPECT_EQ(train.count(h), 0u) << h;
+}
+
+TEST(Sentences, RandomSentenceIsDeterministicAndFromTheSet) {
+    std::mt19937_64 a(42), b(42);
+    std::set<std::string> seen;
+    const auto all = all_sentences("walk", "elderly", PhrasingSet::kTrain);
+    for (int i = 0; i < 200; ++i) {
+        const auto x = random_sentence("walk", "elderly", PhrasingSet::kTrain, a);
+        EXPECT_EQ(x, random_sentence("walk", "elderly", PhrasingSet::kTrain, b));
+        EXPECT_TRUE(std::binary_search(all.begin(), all.end(), x)) << x;
+        seen.insert(x);
+    }
+    EXPECT_GT(seen.size(), 20u);  // several phrasings are actually used
+}
+
+TEST(Sentences, SplitWords) {
+    EXPECT_EQ(split_words("A person's LEFT-hand, waves!"),
+              (std::vector<std::string>{"a", "person", "s", "left", "hand", "waves"}));
+    EXPECT_EQ(split_words("  \t"), std::vector<std::string>{});
+    EXPECT_EQ(split_words("caf\xc3\xa9 2x"), (std::vector<std::string>{"caf\xc3\xa9", "2x"}));
+}
+
+TEST(Sentences, VocabularyIsLowerCaseWords) {
+    const auto v = sentence_vocabulary();
+    EXPECT_GT(v.size(), 150u);
+    for (const auto& w : v) EXPECT_EQ(split_words(w), std::vector<std::string>{w});
+    EXPECT_TRUE(std::binary_search(v.begin(), v.end(), "elderly"));
+    EXPECT_TRUE(std::binary_search(v.begin(), v.end(), "strolls"));  // held-out words are kept too
+}
+
+}  // namespace
+}  // namespace tv

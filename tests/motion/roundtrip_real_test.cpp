@@ -94,6 +94,64 @@ TEST(RoundTripReal, BothCmuClips) {
     EXPECT_LT(s.worst_float32, 1.0);
 }
 
+// Left/right on every clip: in the features' local heading frame (what the model sees) the right
+// hip and shoulder are at +X, and the body faces +Z, judged by two anatomical cues that a mirror
+// image reverses: knees bend forward (the knee lies in front of the hip-ankle line) and the toes
+// lie in front of the ankles. (Toes alone are not enough: in a sprint the plantar-flexed feet
+// often point down and back.) Forward is taken as right x up, the +Z of the TEMOS frame.
+struct Chirality {
+    double right_x = 0, knee_forward = 0, toe_forward = 0;
+};
+
+Chirality chirality(const Motion& m) {
+    Chirality c;
+    const Features f = motion_to_features(m);
+    auto local = [&](int t, int j) {
+        const int d = kFeatLocalJoints + 3 * (j - 1);
+        return glm::dvec3(f.at(t, d), f.at(t, d + 1), f.at(t, d + 2));
+    };
+    for (int t = 0; t < m.frames(); ++t) {
+        c.right_x += (local(t, kRH).x - local(t, kLH).x) + (local(t, kRS).x - local(t, kLS).x);
+        const glm::dvec3 right = glm::dvec3(m.at(t, kRH) - m.at(t, kLH) + m.at(t, kRS) - m.at(t, kLS));
+        const glm::dvec3 up = glm::dvec3(m.at(t, kBT) - m.at(t, kRoot));
+        glm::dvec3 forward = glm::cross(right, up);
+        forward.y = 0;
+        forward = glm::normalize(forward);
+        auto p = [&](int j) { return glm::dvec3(m.at(t, j)); };
+        c.knee_forward += 0.5 * (glm::dot(p(kLK) - 0.5 * (p(kLH) + p(kLA)), forward) +
+                                 glm::dot(p(kRK) - 0.5 * (p(kRH) + p(kRA)), forward));
+        c.toe_forward += 0.5 * (glm::dot(p(kLF) - p(kLA), forward) + glm::dot(p(kRF) - p(kRA), forward));
+    }
+    c.right_x /= m.frames();
+    c.knee_forward /= m.frames();
+    c.toe_forward /= m.frames();
+    return c;
+}
+
+TEST(RoundTripReal, EveryClipHasItsRightSideAtPlusXAndFacesPlusZ) {
+    std::vector<std::string> files;
+    const std::string dir = test::bandai_data_dir(1);
+    if (!dir.empty()) files = test::list_files(dir, ".bvh");
+    const std::string data = test::shared_data_dir();
+    if (!data.empty()) {
+        files.push_back(data + "/fixtures/cmu/131_02.bvh");
+        files.push_back(data + "/fixtures/cmu/131_03.bvh");
+    }
+    if (files.empty()) GTEST_SKIP() << "skipped: no Bandai Namco or CMU data (set TEMOS_VIZ_DATA / TEMOS_VIZ_UNPACKED)";
+    int toes_behind = 0;
+    for (const std::string& path : files) {
+        SCOPED_TRACE(path);
+        const Chirality c = chirality(load_motion_file(path));
+        EXPECT_GT(c.right_x, 100.0);
+        EXPECT_GT(c.knee_forward, 0.0);
+        EXPECT_GT(c.knee_forward + c.toe_forward, 20.0);
+        if (c.toe_forward < 0) ++toes_behind;
+    }
+    // Sprints point the toes down and back; a mirror image would put them behind in almost all clips.
+    std::printf("%zu clips: toes behind the ankles on average in %d (runs and dashes)\n", files.size(), toes_behind);
+    EXPECT_LE(toes_behind, static_cast<int>(files.size() / 10));
+}
+
 // The check above is not vacuous: a motion whose first frame is rotated by a few degrees relative
 // to what the heading says would not match the reference.
 TEST(RoundTripReal, ReferenceTransformIsIndependent) {

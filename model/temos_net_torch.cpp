@@ -36,10 +36,16 @@ torch::Tensor lengths_to_valid(const torch::Tensor& lengths, int64_t max_len) {
     return range.unsqueeze(0) < lengths.to(torch::kInt64).unsqueeze(1);
 }
 
+torch::Tensor linear_weights(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
+    if (w.scalar_type() != x.scalar_type())  // bf16 weights: compute in bf16 (oneDNN), return float32
+        return torch::linear(x.to(w.scalar_type()), w, b).to(x.scalar_type());
+    // (oneDNN's fp32 matmul through at::mkldnn_linear was tried: faster from Python, but 2-3x
+    // SLOWER than BLAS when called from here, measured; so fp32 stays on torch::linear.)
+    return torch::linear(x, w, b);
+}
+
 torch::Tensor linear_any(const torch::Tensor& x, const torch::nn::Linear& lin) {
-    const auto& w = lin->weight;
-    if (w.scalar_type() == x.scalar_type()) return torch::linear(x, w, lin->bias);
-    return torch::linear(x.to(w.scalar_type()), w, lin->bias).to(x.scalar_type());
+    return linear_weights(x, lin->weight, lin->bias);
 }
 
 namespace {
@@ -97,11 +103,7 @@ MultiheadAttentionImpl::MultiheadAttentionImpl(int64_t d, int64_t h, double p)
 
 torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& x, const torch::Tensor& valid) {
     const int64_t B = x.size(0), S = x.size(1), hd = d_model / heads;
-    torch::Tensor qkv;
-    if (in_proj_weight.scalar_type() == x.scalar_type())
-        qkv = torch::linear(x, in_proj_weight, in_proj_bias);
-    else
-        qkv = torch::linear(x.to(in_proj_weight.scalar_type()), in_proj_weight, in_proj_bias).to(x.scalar_type());
+    auto qkv = linear_weights(x, in_proj_weight, in_proj_bias);
     auto parts = qkv.view({B, S, 3, heads, hd}).permute({2, 0, 3, 1, 4});  // [3, B, H, S, hd]
     auto q = parts[0] * (1.0 / std::sqrt(static_cast<double>(hd)));
     auto scores = torch::matmul(q, parts[1].transpose(-2, -1));  // [B, H, S, S]
@@ -117,11 +119,7 @@ torch::Tensor MultiheadAttentionImpl::single_memory(const torch::Tensor& z, int6
     const int64_t B = z.size(0), hd = d_model / heads;
     auto w_v = in_proj_weight.slice(0, 2 * d_model, 3 * d_model);
     auto b_v = in_proj_bias.slice(0, 2 * d_model, 3 * d_model);
-    torch::Tensor v;
-    if (w_v.scalar_type() == z.scalar_type())
-        v = torch::linear(z, w_v, b_v);
-    else
-        v = torch::linear(z.to(w_v.scalar_type()), w_v, b_v).to(z.scalar_type());
+    auto v = linear_weights(z, w_v, b_v);
     if (!is_training() || dropout <= 0) return linear_any(v, out_proj);  // [B, D]
     // The one attention weight (1.0) of each (sample, head, frame) goes through dropout.
     auto weight = F::dropout(torch::ones({B, frames, heads, 1}, z.options()), F::DropoutFuncOptions().p(dropout).training(true));
@@ -370,6 +368,13 @@ void MotionDecoderImpl::set_bf16(bool on) {
         auto& l = seqTransDecoder->layer(i);
         to_bf16(l.linear1, on);
         to_bf16(l.linear2, on);
+        to_bf16(l.self_attn->out_proj, on);
+        to_bf16(l.multihead_attn->out_proj, on);
+        torch::NoGradGuard no_grad;
+        const auto dtype = on ? torch::kBFloat16 : torch::kFloat32;
+        for (auto* t : {&l.self_attn->in_proj_weight, &l.self_attn->in_proj_bias, &l.multihead_attn->in_proj_weight,
+                        &l.multihead_attn->in_proj_bias})
+            t->set_data(t->to(dtype));
     }
     bf16 = on;
 }

@@ -207,7 +207,8 @@ public:
     // first layer's self-attention sees only the positional encoding, identical for every sample,
     // so it runs once and is broadcast; cross-attention is one vector per layer and sample.
     torch::Tensor decode_same_length(const torch::Tensor& z, int64_t frames);
-    // Store the linear layers' weights as bfloat16 (inference speed experiment).
+    // Store the layers' projection and feed-forward weights as bfloat16 (inference speed; the
+    // norms and final_layer stay float32).
     void set_bf16(bool on);
 
     DecoderStack seqTransDecoder{nullptr};
@@ -234,5 +235,6 @@ torch::Tensor lengths_to_valid(const torch::Tensor& lengths, int64_t max_len);
 // A linear layer applied in the weight's dtype (bf16 weights: input cast down, output back to
 // float32), so fp32 and bf16 modules share one code path.
 torch::Tensor linear_any(const torch::Tensor& x, const torch::nn::Linear& lin);
+torch::Tensor linear_weights(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias);
 
 }  // namespace tv::net

@@ -17,17 +17,15 @@ std::vector<std::array<FootState, 4>> foot_states(const Motion& motion, const Fo
     for (int t = 0; t < T; ++t) {
         for (int k = 0; k < 4; ++k) {
             const int j = kFootJoints[k];
-            const glm::vec3 p = motion.at(t, j);
-            if (p.y - floor > params.height) {
+            // The pair of frames (a, b) this frame's state is measured on.
+            const int a = T == 1 ? 0 : (t == 0 ? 0 : t - 1), b = T == 1 ? 0 : (t == 0 ? 1 : t);
+            const glm::vec3 pa = motion.at(a, j), pb = motion.at(b, j);
+            if (pa.y - floor > params.height || pb.y - floor > params.height) {
                 states[t][k] = FootState::kAir;
                 continue;
             }
-            double speed = 0.0;
-            if (T > 1) {
-                const int a = t == 0 ? 0 : t - 1, b = t == 0 ? 1 : t;
-                const glm::vec3 d = motion.at(b, j) - motion.at(a, j);
-                speed = std::sqrt(static_cast<double>(d.x) * d.x + static_cast<double>(d.z) * d.z) * to_speed;
-            }
+            const glm::vec3 d = pb - pa;
+            const double speed = std::sqrt(static_cast<double>(d.x) * d.x + static_cast<double>(d.z) * d.z) * to_speed;
             states[t][k] = speed > params.speed ? FootState::kSliding : FootState::kPlanted;
         }
     }

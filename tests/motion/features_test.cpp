@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "motion/file_io.h"
+#include "motion/foot_contact.h"
+#include "motion/import.h"
 #include "synthetic_motion.h"
 #include "tests/test_support.h"
 
@@ -289,6 +291,51 @@ TEST(Features, OfficialStatsMatchThePrintedReference) {
     EXPECT_NEAR(st.std[0], 102.275, 1e-3);
     EXPECT_NEAR(st.std[61], 0.600295, 1e-6);
     EXPECT_NEAR(st.std[63], 35.8974, 1e-4);
+}
+
+TEST(Features, ImportedWalksLookLikeTheKitStatistics) {
+    // Real Bandai Namco walks, imported into the TEMOS frame, must land where the official
+    // statistics say KIT walks are: root ~543 above the floor, left side at -x', right at +x',
+    // forward speed along +z', and within a few std of the mean once normalised. This catches a
+    // sign, mirror or heading convention that disagrees with the release.
+    const std::string dir = test::bandai_data_dir(1);
+    TV_REQUIRE_DATA(dir, "Bandai Namco dataset 1");
+    const FeatureStats& st = official_kit_stats();
+    int clips = 0;
+    for (const std::string& path : test::list_files(dir, ".bvh")) {
+        if (path.find("_walk_") == std::string::npos) continue;
+        const Motion m = load_motion_file(path);
+        const Features f = motion_to_features(m);
+        double root = 0, ls = 0, rs = 0, lh = 0, rh = 0, vz = 0, vx = 0;
+        for (int t = 0; t < f.frames; ++t) {
+            root += f.at(t, kFeatRootHeight) / f.frames;
+            ls += f.at(t, kFeatLocalJoints + 3 * (kLS - 1)) / f.frames;
+            rs += f.at(t, kFeatLocalJoints + 3 * (kRS - 1)) / f.frames;
+            lh += f.at(t, kFeatLocalJoints + 3 * (kLH - 1)) / f.frames;
+            rh += f.at(t, kFeatLocalJoints + 3 * (kRH - 1)) / f.frames;
+            vz += f.at(t, kFeatVelZ) / f.frames;
+            vx += f.at(t, kFeatVelX) / f.frames;
+        }
+        SCOPED_TRACE(path);
+        EXPECT_NEAR(root, st.mean[kFeatRootHeight], st.std[kFeatRootHeight]);
+        EXPECT_LT(ls, -30.0);
+        EXPECT_GT(rs, 30.0);
+        EXPECT_LT(lh, -20.0);
+        EXPECT_GT(rh, 20.0);
+        EXPECT_GT(vz, 5.0);                 // walking forward, units per 12.5-fps frame
+        EXPECT_LT(std::fabs(vx), 0.5 * vz);  // mostly not sideways
+        // Normalised, the mean of every dimension is within 3 std of the KIT mean.
+        Features n = f;
+        normalise_features(n);
+        for (int d = 0; d < kNumFeatures; ++d) {
+            double mean = 0;
+            for (int t = 0; t < n.frames; ++t) mean += n.at(t, d) / n.frames;
+            EXPECT_LT(std::fabs(mean), 3.0) << "dim " << d;
+        }
+        ++clips;
+    }
+    EXPECT_GT(clips, 5);
+    std::printf("checked %d imported walk clips against the KIT statistics\n", clips);
 }
 
 TEST(Features, MirrorSwapsSidesAndNegatesTurns) {

@@ -121,6 +121,7 @@ struct ReferencePoint {
 
 struct BenchFigures {
     std::vector<double> idle_ms, busy_ms;
+    std::vector<double> viewport_ms;  // the 3D pass alone (bench mode finishes the GPU around it)
     std::vector<double> enter_to_frame_ms;
     double sweep_seconds = 0;
     int sweep_updates = 0;
@@ -693,7 +694,10 @@ struct GuiApp::Impl {
                 for (size_t i = 0; i < ms.size(); ++i)
                     app.interp_cache.store_decoded(a, b, choice, static_cast<float>(alphas[i]), ms[i]);
                 app.samples.replace(SampleOrigin::kInterpolation, ms, zs);
-                // A strip is read left to right: show it in a row.
+                // A strip is read as a row of its own: the other samples step aside (their
+                // checkboxes bring them back).
+                for (int i = 0; i < app.samples.size(); ++i)
+                    if (app.samples[i].origin != SampleOrigin::kInterpolation) app.samples[i].visible = false;
                 app.scene_options.layout = SceneLayout::kRow;
                 app.samples_changed();
                 app.timeline.set_length(app.samples.max_visible_frames(), kTemosFps);
@@ -1201,6 +1205,7 @@ struct GuiApp::Impl {
         const int w = static_cast<int>(size.x), h = static_cast<int>(size.y);
         Scene scene = build_scene();
         viewport_target.bind(w, h);
+        const double r0 = bench ? (glFinish(), now_seconds()) : 0.0;
         try {
             if (!scene.motions.empty() && !samples.visible_indices().empty()) {
                 shown_camera = renderer->render(scene, camera, w, h);
@@ -1212,6 +1217,10 @@ struct GuiApp::Impl {
             }
         } catch (const std::exception& e) {
             set_error(std::string("render: ") + e.what());
+        }
+        if (bench && !samples.empty()) {
+            glFinish();
+            figures.viewport_ms.push_back((now_seconds() - r0) * 1000.0);
         }
         ViewportTarget::unbind();
         ImGui::Image(viewport_target.texture_id(), size, ImVec2(0, 1), ImVec2(1, 0));
@@ -1718,6 +1727,11 @@ struct GuiApp::Impl {
                 if (c.arg == "follow") set_follow(true);
                 else set_preset(c.arg == "front" ? CameraMode::kFront : c.arg == "side" ? CameraMode::kSide
                                 : c.arg == "top" ? CameraMode::kTop : CameraMode::kAuto);
+            } else if (c.name == "dialog") {
+                if (c.arg == "import") open_import_dialog();
+                else if (c.arg == "export") open_export_dialog();
+                else if (c.arg == "snapshot") open_snapshot_dialog();
+                else open_model_dialog();
             } else if (c.name == "expect_samples") {
                 const int shown = static_cast<int>(samples.visible_indices().size());
                 if (shown != static_cast<int>(n)) script_fail(c, format("expected %d samples on screen, found %d", static_cast<int>(n), shown));
@@ -1757,6 +1771,7 @@ struct GuiApp::Impl {
         };
         line("frame time, idle:", figures.idle_ms);
         line("frame time, while generating:", figures.busy_ms);
+        line("  of which the 3D viewport:", figures.viewport_ms);
         if (!figures.enter_to_frame_ms.empty())
             std::printf("  %-34s median %6.1f ms  max %6.1f ms  (%zu generations)\n", "Enter to first frame:",
                         percentile(figures.enter_to_frame_ms, 0.5), percentile(figures.enter_to_frame_ms, 1.0),

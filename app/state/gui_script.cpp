@@ -22,7 +22,7 @@ const std::map<std::string, Arg>& commands() {
         {"frames", Arg::kNumber},    {"frame", Arg::kNumber},      {"play", Arg::kNone},
         {"pause", Arg::kNone},       {"interp_a", Arg::kText},     {"interp_b", Arg::kText},
         {"interp_alpha", Arg::kNumber}, {"interp_strip", Arg::kNumber}, {"interp_sweep", Arg::kNumber}, {"layout", Arg::kWord},
-        {"camera", Arg::kWord},      {"expect_samples", Arg::kNumber}, {"screenshot", Arg::kText},
+        {"camera", Arg::kWord},      {"dialog", Arg::kWord},      {"expect_samples", Arg::kNumber}, {"screenshot", Arg::kText},
         {"quit", Arg::kNone},
     };
     return k;
@@ -85,6 +85,8 @@ std::vector<GuiScriptCommand> parse_gui_script(const std::string& text, const st
             }
         }
         if (c.name == "mean" && c.arg != "on" && c.arg != "off") throw_input_error(path, line, "'mean' takes on|off");
+        if (c.name == "dialog" && c.arg != "import" && c.arg != "export" && c.arg != "snapshot" && c.arg != "model")
+            throw_input_error(path, line, "'dialog' takes import|export|snapshot|model");
         if (c.name == "layout" && c.arg != "overlay" && c.arg != "row") throw_input_error(path, line, "'layout' takes overlay|row");
         if (c.name == "camera" && c.arg != "front" && c.arg != "side" && c.arg != "top" && c.arg != "auto" && c.arg != "follow")
             throw_input_error(path, line, "'camera' takes front|side|top|auto|follow");

@@ -13,6 +13,7 @@
 //   interp_a TEXT / interp_b TEXT / interp_alpha A / interp_strip K
 //   interp_sweep N         move the slider through N new positions, each decoded (benchmark)
 //   layout overlay|row     camera front|side|top|auto|follow
+//   dialog import|export|snapshot|model   open that file dialog (for screenshots of it)
 //   expect_samples N       fail (exit 1) unless N samples are on screen
 //   screenshot FILE        save the whole window as PNG
 //   quit                   end the script (exit 0 unless an expectation failed)

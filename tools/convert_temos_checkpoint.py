@@ -344,26 +344,31 @@ def hydra_facts(run_dir):
 
 # ---- writing ----------------------------------------------------------------------------------
 
-def safetensors_bytes(tensors, metadata):
+def safetensors_chunks(tensors, metadata):
+    """The .safetensors file as a list of byte chunks (header, then each tensor's data as a
+    zero-copy view): the 330 MB of weights are never concatenated in memory."""
     if sys.byteorder != "little":
         raise RuntimeError("this converter writes little-endian data and must run on a little-endian CPU")
-    header, blobs, offset = {}, [], 0
+    header, chunks, offset = {}, [], 0
     for name, t in tensors.items():
-        raw = t.numpy().tobytes()
-        header[name] = {"dtype": "F32", "shape": list(t.shape), "data_offsets": [offset, offset + len(raw)]}
-        blobs.append(raw)
-        offset += len(raw)
+        raw = memoryview(t.numpy()).cast("B")
+        header[name] = {"dtype": "F32", "shape": list(t.shape), "data_offsets": [offset, offset + raw.nbytes]}
+        chunks.append(raw)
+        offset += raw.nbytes
     header["__metadata__"] = metadata
     text = json.dumps(header, separators=(",", ":")).encode("utf-8")
     text += b" " * ((8 - len(text) % 8) % 8)  # data starts 8-byte aligned
-    return len(text).to_bytes(8, "little") + text + b"".join(blobs)
+    return [len(text).to_bytes(8, "little") + text] + chunks
 
 
-def write_atomically(path, data):
+def write_atomically(path, chunks):
+    """Writes the chunks to a temporary file in the same directory, renamed over `path` once
+    complete: an interrupted conversion never leaves a half-written bundle file."""
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp-")
     try:
         with os.fdopen(fd, "wb") as f:
-            f.write(data)
+            for chunk in chunks:
+                f.write(chunk)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; a bundle is meant to be shared
@@ -436,15 +441,16 @@ def convert(args):
                                   ("fps", FPS), ("mean", [f32(v) for v in mean.tolist()]),
                                   ("std", [f32(v) for v in std.tolist()])])),
     ])
-    blob = safetensors_bytes(weights, {"format": "pt", "source": f"TEMOS {run_name} last.ckpt"})
+    chunks = safetensors_chunks(weights, {"format": "pt", "source": f"TEMOS {run_name} last.ckpt"})
+    size = sum(memoryview(c).nbytes for c in chunks)
 
     os.makedirs(out_dir, exist_ok=True)
-    write_atomically(os.path.join(out_dir, "weights.safetensors"), blob)
-    write_atomically(os.path.join(out_dir, "vocab.txt"), vocab)
-    write_atomically(os.path.join(out_dir, "config.json"), (json.dumps(config, indent=2) + "\n").encode())
+    write_atomically(os.path.join(out_dir, "weights.safetensors"), chunks)
+    write_atomically(os.path.join(out_dir, "vocab.txt"), [vocab])
+    write_atomically(os.path.join(out_dir, "config.json"), [(json.dumps(config, indent=2) + "\n").encode()])
 
     n_params = sum(t.numel() for t in weights.values())
-    print(f"wrote {out_dir}: {len(weights)} tensors ({n_params:,} parameters, {len(blob) / 1e6:.1f} MB), "
+    print(f"wrote {out_dir}: {len(weights)} tensors ({n_params:,} parameters, {size / 1e6:.1f} MB), "
           f"dropped {len(dropped)} (losses, position_ids, pe tables)")
     if replaced and args.verbose:
         print("stand-ins for: " + ", ".join(sorted(replaced)))

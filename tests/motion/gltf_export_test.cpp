@@ -3,6 +3,7 @@
 // compare with the input positions), every file kind through the Khronos validator, bad input.
 #include "motion/gltf_export.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -299,13 +300,39 @@ TEST(GltfExport, RoundTripOnBandaiClips) {
         double total = 0.0, worst = 0.0;
         std::string worst_clip;
         size_t frames = 0;
+        std::vector<double> knee_forward, toe_forward;
         for (const std::string& clip : clips) {
             const Motion m = load_motion_file(clip);
             const std::string out = dir + (exact ? "/exact.glb" : "/clip.glb");
             export_gltf(out, {m}, {exact, 0});
             const tinygltf::Model model = load(out);
             const std::vector<Motion> expected = prepare_motions_for_export({m}, 0);
-            const FkError e = compare_positions(expected[0].joints, file_fk(model, read_animation(model, model.animations[0])));
+            const std::vector<glm::vec3> pos = file_fk(model, read_animation(model, model.animations[0]));
+            const FkError e = compare_positions(expected[0].joints, pos);
+            // Left and right on real captures, from anatomy: a body's facing follows from its
+            // labels (across = left - right joints, forward = across x up), and in that frame knees
+            // bend forward and toes point forward. With left and right swapped (a mirror error)
+            // the labelled facing turns around and both tests fail. Knees are averaged over the
+            // clip weighted by how much they bend, toes by how flat the foot is.
+            Motion posed = make_motion(m.frames(), m.fps);
+            posed.joints = pos;
+            auto horizontal = [](glm::vec3 v) { return glm::vec3(v.x, 0.0f, v.z); };
+            double knees = 0.0, toes = 0.0;
+            for (int t = 0; t < m.frames(); ++t) {
+                const glm::vec3* p = &pos[static_cast<size_t>(t) * kNumJoints];
+                const glm::vec3 facing = display_facing(posed, t);
+                for (int side = 0; side < 2; ++side) {
+                    const int hip = side ? kRH : kLH, knee = side ? kRK : kLK, ankle = side ? kRA : kLA, toe = side ? kRF : kLF;
+                    knees += glm::dot(horizontal(p[knee] - 0.5f * (p[hip] + p[ankle])), facing);
+                    const glm::vec3 foot = p[toe] - p[ankle];
+                    const float flatness = glm::length(horizontal(foot)) / glm::length(foot);
+                    toes += flatness * flatness * glm::dot(horizontal(foot), facing);
+                }
+            }
+            knee_forward.push_back(knees / (2.0 * m.frames()));
+            toe_forward.push_back(toes / (2.0 * m.frames()));
+            EXPECT_GT(knees, 0.0) << clip << ": knees bend backwards in the labelled facing";
+            EXPECT_GT(display_facing(posed, 0).z, 0.99f) << clip << ": not facing +Z at the first frame";
             const size_t n = static_cast<size_t>(m.frames());
             for (int j = 0; j < kNumJoints; ++j) {
                 sum[j] += e.joint_mean[j] * static_cast<double>(n);
@@ -320,6 +347,12 @@ TEST(GltfExport, RoundTripOnBandaiClips) {
         }
         std::printf("Bandai Namco 1, %zu clips, %zu frames, %s: FK error mean %.3f cm, max %.3f cm (%s)\n", clips.size(), frames,
                     exact ? "--exact" : "rotations only", 100.0 * total / static_cast<double>(frames), 100.0 * worst, worst_clip.c_str());
+        const size_t toes_ok = std::count_if(toe_forward.begin(), toe_forward.end(), [](double v) { return v > 0.0; });
+        std::printf("  anatomy: knees bend forward in %zu/%zu clips (min %.2f cm), toes point forward in %zu/%zu\n",
+                    static_cast<size_t>(std::count_if(knee_forward.begin(), knee_forward.end(), [](double v) { return v > 0.0; })),
+                    clips.size(), 100.0 * *std::min_element(knee_forward.begin(), knee_forward.end()), toes_ok, clips.size());
+        // Toes are noisier (a runner's swinging foot points backwards), so a large majority suffices.
+        EXPECT_GT(toes_ok, clips.size() * 9 / 10);
         std::printf("  %-11s %9s %9s\n", "joint", "mean cm", "max cm");
         for (int j = 0; j < kNumJoints; ++j)
             std::printf("  %-11s %9.3f %9.3f\n", joint_display_name(j), 100.0 * sum[j] / static_cast<double>(frames), 100.0 * max[j]);

@@ -1,6 +1,7 @@
 // foot_contact.cpp: foot heights above the soft-min floor and ground-plane speeds.
 #include "motion/foot_contact.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "motion/features.h"
@@ -14,13 +15,21 @@ std::vector<std::array<FootState, 4>> foot_states(const Motion& motion, const Fo
     const double floor = soft_min_floor(motion);
     // Displacement per frame -> units per 1/12.5 s.
     const double to_speed = static_cast<double>(motion.fps) / static_cast<double>(kTemosFps);
+    // Rest level of each foot joint above the floor: its lowest height in the motion.
+    std::array<double, 4> rest;
+    for (int k = 0; k < 4; ++k) {
+        rest[k] = INFINITY;
+        for (int t = 0; t < T; ++t) rest[k] = std::min(rest[k], motion.at(t, kFootJoints[k]).y - floor);
+    }
     for (int t = 0; t < T; ++t) {
         for (int k = 0; k < 4; ++k) {
             const int j = kFootJoints[k];
+            const bool can_touch = rest[k] <= params.height;
+            auto low = [&](const glm::vec3& p) { return can_touch && p.y - floor - rest[k] <= params.tolerance; };
             // The pair of frames (a, b) this frame's state is measured on.
             const int a = T == 1 ? 0 : (t == 0 ? 0 : t - 1), b = T == 1 ? 0 : (t == 0 ? 1 : t);
             const glm::vec3 pa = motion.at(a, j), pb = motion.at(b, j);
-            if (pa.y - floor > params.height || pb.y - floor > params.height) {
+            if (!low(pa) || !low(pb)) {
                 states[t][k] = FootState::kAir;
                 continue;
             }

@@ -3,19 +3,20 @@
 // Used by the renderer (colouring planted/sliding feet), `--info` (the foot-skating ratio) and the
 // evaluation. Works in the TEMOS frame and MMM units (the metrics' convention: 10 units = 1 cm).
 //
-// The measure: a foot joint is in contact in frame t when it is within `height` of the floor in
-// both frames t-1 and t (so a foot must stay low across the step, as in the GMD/OmniControl
-// skating ratio); it slides when, in contact, it travels more than `speed` units on the ground
-// plane per 1/12.5 s (the speed threshold follows the motion's fps: 25 / 8 units per 100-Hz frame).
-//
-// Documented variant: the height threshold is 20 units (2 cm), not the 50 (5 cm) often quoted.
-// The MMM toe joints (LF, RF) of captured walks pass only 1.3 to 5 cm above the floor in mid-swing,
-// fast, so with 5 cm the swing phase itself counts as skating: on the 30 Bandai Namco walks,
-// 5 cm gives a skating ratio of 0.69 (0.59 with the two-frame rule) for clean captures and 0.81 when the
-// feet really slide (trajectory stretched x1.3), while 2 cm with the two-frame rule gives 0.067
-// vs 0.262. The MMM heel joints (LMrot, RMrot) sit about 22 units above the sole, so at 2 cm
-// they rarely count as low: contact is carried by the toes, and heel strikes (which decelerate
-// on the ground in every capture) do not inflate the ratio.
+// The measure (a documented variant of "a foot under 5 cm moving more than 2.5 cm per 1/12.5 s"):
+//   - each foot joint has its own rest level: the lowest height it reaches in the motion, above
+//     the motion's floor. The MMM joints are inside the foot: a planted toe (LF, RF) sits about 0
+//     units above the floor, a planted heel (LMrot, RMrot) about 22;
+//   - a joint whose rest level is more than `height` (50 units = 5 cm) above the floor never
+//     touches the ground in this motion (e.g. the raised foot of a one-legged stand);
+//   - otherwise it is low in a frame when it is within `tolerance` (10 units = 1 cm) of its rest
+//     level, and in contact in frame t when it is low in both frames t-1 and t;
+//   - in contact, it slides when it travels more than `speed` (25 units = 2.5 cm) on the ground plane
+//     per 1/12.5 s (per-frame threshold scaled by the motion's fps: 25 / 8 per 100-Hz frame).
+// Why not simply "height < 5 cm": the MMM toes of captured walks pass only 1.3 to 5 cm above the
+// floor in mid-swing, fast, so the swing itself counted as skating: 0.69 on the 30 clean Bandai
+// Namco walks, 0.81 with the feet really dragged (trajectory stretched x1.3). This rule gives
+// 0.043 and 0.225: clean captures barely skate, and dragged feet score five times higher.
 //
 // Floor: the soft-min floor of the features (tv::soft_min_floor, temos.md sec. 2 step 1), one value
 // per sequence derived from the lowest heel/toe point; height = y - floor.
@@ -32,12 +33,13 @@ namespace tv {
 enum class FootState : uint8_t { kAir, kPlanted, kSliding };
 
 struct FootContactParams {
-    float height = 20.0f;  // MMM units above the floor (20 = 2 cm; see above for why not 50)
-    float speed = 25.0f;   // MMM units per 1/12.5 s on the ground plane (25 = 2.5 cm)
+    float height = 50.0f;     // a joint resting higher than this above the floor never touches it
+    float speed = 25.0f;      // MMM units per 1/12.5 s on the ground plane (25 = 2.5 cm)
+    float tolerance = 10.0f;  // "low": within this of the joint's rest level (10 = 1 cm)
 };
 
 // Per frame, the states of tv::kFootJoints (LMrot, LF, RMrot, RF, in that order):
-//   kAir      not low: height > params.height in frame t or in frame t-1
+//   kAir      not in contact: not low in frame t or in frame t-1 (or never touches the ground)
 //   kPlanted  low, and ground-plane speed <= params.speed
 //   kSliding  low, and ground-plane speed >  params.speed
 // Frame t compares frames t-1 and t (frame 0 uses frames 0 and 1): speed = |p_t - p_{t-1}| on the

@@ -27,27 +27,19 @@ Motion feet_motion(int frames, float fps, float slide, int a, int b, float lift,
 
 TEST(FootContact, StandingStillIsPlanted) {
     const Motion m = test::build_motion(10, kTemosFps, [](int, test::Pose&, glm::vec2&, double&) {});
-    const auto s = foot_states(m, {50.0f, 25.0f});
+    // Toes 0.4 units above the floor, heels 21: both at their rest levels, both planted.
+    const auto s = foot_states(m);
     ASSERT_EQ(s.size(), 10u);
     for (const auto& f : s)
         for (FootState x : f) EXPECT_EQ(x, FootState::kPlanted);
     EXPECT_EQ(foot_skating_ratio(m), 0.0);
-    // Defaults: toes (0.4 units up) planted, heels (21 units up, above 20) not in contact.
-    for (const auto& f : foot_states(m)) {
-        EXPECT_EQ(f[0], FootState::kAir);
-        EXPECT_EQ(f[1], FootState::kPlanted);
-        EXPECT_EQ(f[2], FootState::kAir);
-        EXPECT_EQ(f[3], FootState::kPlanted);
-    }
 }
 
 TEST(FootContact, SlidingAndLiftedFeetAreClassified) {
     // Left foot slides 40 units per frame (above the 25 threshold) during frames 5..9; the right
-    // foot is 200 units up during 12..15. A 50-unit height threshold so that the heels (21 units
-    // above the floor in this pose) count as low too.
-    const FootContactParams p50{50.0f, 25.0f};
+    // foot is 200 units up during 12..15.
     const Motion m = feet_motion(20, kTemosFps, 40.0f, 5, 10, 200.0f, 12, 16);
-    const auto s = foot_states(m, p50);
+    const auto s = foot_states(m);
     for (int t = 0; t < 20; ++t) {
         // Frame t's speed is the move from t - 1 to t: frames 6..10 see the slide.
         const FootState left = t >= 6 && t <= 10 ? FootState::kSliding : FootState::kPlanted;
@@ -58,20 +50,33 @@ TEST(FootContact, SlidingAndLiftedFeetAreClassified) {
         EXPECT_EQ(s[t][2], right) << t;
         EXPECT_EQ(s[t][3], right) << t;
     }
-    EXPECT_DOUBLE_EQ(foot_skating_ratio(m, p50), 5.0 / 20.0);
-    // Default 20-unit threshold: the heels, 21 units up, are not in contact; the toes are.
-    const auto d = foot_states(m);
-    for (int t = 0; t < 20; ++t) {
-        EXPECT_EQ(d[t][0], FootState::kAir) << t;
-        EXPECT_EQ(d[t][1], s[t][1]) << t;
-    }
     EXPECT_DOUBLE_EQ(foot_skating_ratio(m), 5.0 / 20.0);
+    // 12 units up (over the 10-unit tolerance) is already off the ground; 8 is not.
+    EXPECT_EQ(foot_states(feet_motion(20, kTemosFps, 0.0f, 0, 0, 12.0f, 12, 16))[13][3], FootState::kAir);
+    EXPECT_EQ(foot_states(feet_motion(20, kTemosFps, 0.0f, 0, 0, 8.0f, 12, 16))[13][3], FootState::kPlanted);
     // Below the speed threshold nothing slides; a looser height threshold makes the lifted
     // foot count as low (and it is not moving, so planted).
-    EXPECT_EQ(foot_skating_ratio(feet_motion(20, kTemosFps, 20.0f, 5, 10, 0.0f, 0, 0), p50), 0.0);
+    EXPECT_EQ(foot_skating_ratio(feet_motion(20, kTemosFps, 20.0f, 5, 10, 0.0f, 0, 0)), 0.0);
     FootContactParams loose;
-    loose.height = 400.0f;
+    loose.tolerance = 400.0f;
     EXPECT_EQ(foot_states(m, loose)[13][2], FootState::kPlanted);
+}
+
+TEST(FootContact, AFootThatNeverComesDownIsInTheAir) {
+    // One-legged stand: the right foot hovers 120 units up the whole time, swaying sideways.
+    const Motion m = test::build_motion(15, kTemosFps, [](int t, test::Pose& p, glm::vec2&, double&) {
+        for (int j : {kRMrot, kRF}) p[j] += glm::vec3(30.0f * (t % 2), 120.0f, 0.0f);
+    });
+    for (const auto& f : foot_states(m)) {
+        EXPECT_EQ(f[0], FootState::kPlanted);
+        EXPECT_EQ(f[2], FootState::kAir);
+        EXPECT_EQ(f[3], FootState::kAir);
+    }
+    EXPECT_EQ(foot_skating_ratio(m), 0.0);
+    // With a 150-unit `height` it would count as touching (and sliding).
+    FootContactParams p;
+    p.height = 150.0f;
+    EXPECT_GT(foot_skating_ratio(m, p), 0.9);
 }
 
 TEST(FootContact, SpeedThresholdScalesWithTheFrameRate) {
@@ -132,7 +137,7 @@ TEST(FootContact, RealWalksHaveLowSkatingAndPlantedFeet) {
     ASSERT_GT(clips, 0);
     std::printf("foot skating on %d Bandai walks: mean %.3f, worst %.3f; trajectory stretched x1.3: mean %.3f\n",
                 clips, sum / clips, worst, stretched_sum / clips);
-    EXPECT_LT(sum / clips, 0.12);
+    EXPECT_LT(sum / clips, 0.08);
     EXPECT_GT(stretched_sum / clips, 3.0 * sum / clips);
 }
 

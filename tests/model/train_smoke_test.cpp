@@ -29,7 +29,7 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     const std::string out = dir + "/bundle";
     std::string log;
     const std::string cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --out " + out +
-                            " --cache " + dir + "/cache.bin --glove " + glove + " --max-minutes 1.2 --threads 2";
+                            " --cache " + dir + "/cache.bin --glove " + glove + " --max-minutes 1.0 --threads 1";
     ASSERT_EQ(test::run_command(cmd, &log), 0) << log;
     EXPECT_NE(log.find("it/s"), std::string::npos) << log;   // progress lines
     EXPECT_NE(log.find("val loss"), std::string::npos) << log;
@@ -62,7 +62,7 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
 
     // The evaluation runs on it and prints the table.
     ASSERT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " eval --model " + out + " --data " + folder +
-                                    " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 2",
+                                    " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 1",
                                 &log),
               0)
         << log;

@@ -130,6 +130,8 @@ float smoothstep(float lo, float hi, float x) {
 // carried below ~1.1 degrees, fully measured above ~5.7 degrees, blended in between.
 constexpr float kStraightLo = 0.02f;
 constexpr float kStraightHi = 0.10f;
+// Below this sine of the bend angle (30 degrees) a flipped limb plane counts as a hyperextension.
+constexpr float kHyperextensionSin = 0.5f;
 
 }  // namespace
 
@@ -260,7 +262,14 @@ SolvedMotion solve_rotations(const Motion& motion, const RestSkeleton& rest, con
             glm::vec3 n = carried;
             const float w = smoothstep(kStraightLo, kStraightHi, sin_bend);
             if (w > 0.0f) {
-                const glm::vec3 measured = glm::normalize(project_perpendicular(cr, d));
+                glm::vec3 measured = glm::normalize(project_perpendicular(cr, d));
+                // A plane normal that turns by more than 90 degrees in one frame is a bend passing
+                // through straight (an elbow or knee hyperextending), not a half-turn twist: keep
+                // it on the side of the carried normal. Positions do not depend on the twist, so
+                // this costs nothing in FK error. Feet are rigid triangles (ankle, heel, toe) whose
+                // side can only flip through noise or a degenerate heel placement: always kept.
+                const bool rigid_plane = j == kLA || j == kLMrot || j == kRA || j == kRMrot;
+                if (glm::dot(measured, carried) < 0.0f && (rigid_plane || sin_bend < kHyperextensionSin)) measured = -measured;
                 const glm::vec3 mixed = (1.0f - w) * carried + w * measured;
                 n = glm::length(mixed) > 1e-3f ? glm::normalize(mixed) : (w >= 0.5f ? measured : carried);
             }

@@ -7,13 +7,18 @@
 // length variation accumulated along the chain; the test below with +-2 % noise bounds it by 3 cm.
 #include "motion/rotation_solver.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
 #include <glm/gtc/quaternion.hpp>
 
 #include "motion/error.h"
+#include "motion/export_frame.h"
+#include "motion/import.h"
+#include "tests/test_support.h"
 
 namespace tv {
 namespace {
@@ -237,6 +242,41 @@ TEST(RotationSolver, RandomPosesWithNoisyBoneLengths) {
     EXPECT_GT(approx.error.max, 1e-4);  // the noise is visible without exact mode
     std::printf("noisy bone lengths (+-2%%): FK error mean %.3f cm, max %.3f cm; exact mode max %.2g m\n",
                 100 * approx.error.mean, 100 * approx.error.max, exact.error.max);
+}
+
+// Real captures: the solved rotations must be smooth. A twist that is undefined (straight limb)
+// or taken from a noisy plane shows up as a jump of up to 180 degrees between two frames; real
+// joints at 12.5 fps turn far less (the largest steps are swinging shins in a sprint).
+TEST(RotationSolver, SmoothOnBandaiClips) {
+    const std::string data = test::bandai_data_dir(1);
+    TV_REQUIRE_DATA(data, "Bandai Namco dataset 1");
+    std::array<float, kNumJoints> worst{};
+    std::array<std::string, kNumJoints> worst_clip;
+    std::vector<float> steps;
+    for (const std::string& clip : test::list_files(data, ".bvh")) {
+        const std::vector<Motion> m = prepare_motions_for_export({load_motion_file(clip)}, 0);
+        const RestSkeleton rest = build_rest_skeleton({&m[0]});
+        const SolvedMotion s = solve_rotations(m[0], rest);
+        expect_unit_and_continuous(s);
+        for (int t = 1; t < s.frames; ++t)
+            for (int j = 0; j < kNumJoints; ++j) {
+                const float step = rotation_distance(s.rotation(t, j), s.rotation(t - 1, j));
+                steps.push_back(step);
+                if (step > worst[j]) worst[j] = step, worst_clip[j] = clip.substr(clip.rfind('/') + 1);
+            }
+    }
+    std::sort(steps.begin(), steps.end());
+    std::printf("local rotation change per 12.5-fps frame: median %.2f deg, 99.9%% %.1f deg\n",
+                steps[steps.size() / 2] * 180 / kPi, steps[steps.size() * 999 / 1000] * 180 / kPi);
+    for (int j = 0; j < kNumJoints; ++j)
+        if (!joint_is_leaf(j)) std::printf("  %-6s max %6.1f deg  %s\n", joint_code(j), worst[j] * 180 / kPi, worst_clip[j].c_str());
+    // Measured: 99.9 % of steps under 86 degrees; without the hyperextension / rigid-foot sign rule
+    // the limb-plane flips put it at 151 degrees. What remains above ~75 degrees is in the data:
+    // sprint toe-offs where the imported heel (Mrot, placed from ankle and toe) swaps sides of the
+    // ankle-toe line as the foot passes vertical (a 2 x 38 degree heel jump), and the fastest
+    // arm swings of the dance clip.
+    EXPECT_LT(steps[steps.size() * 999 / 1000] * 180 / kPi, 100.0f);
+    EXPECT_LT(steps[steps.size() / 2] * 180 / kPi, 2.0f);
 }
 
 TEST(RotationSolver, RejectsEmptyNanAndZeroLengthBones) {

@@ -22,6 +22,13 @@
 //   * optionally ("exact"), per-joint local translations too, so forward kinematics reproduces
 //     the input positions to float precision even where bone lengths vary over time.
 //
+// Accuracy (FK of the solved channels against the input; tests/motion/*_test.cpp):
+//   rigid synthetic bodies: < 1e-5 m; exact mode: < 1e-5 m whatever the input;
+//   the 174 Bandai Namco 1 clips (imported, retargeted): mean 0.17 cm, max 7.4 cm without exact
+//   mode (the shoulders: MMM has no clavicle, so a shrug moves LS/RS inside the lower-neck frame
+//   and the arm follows translated; legs and spine stay under 2.5 cm), 0 with exact mode.
+//   Smoothness there: median local change 0.7 degrees per 12.5-fps frame, 99.9 % under 86.
+//
 // Coordinates: the solver works in whatever frame the positions are in, but the canonical rest
 // pose assumes the display/glTF frame: Y up, the body facing +Z, its left side at +X. The
 // exporters therefore apply the display transform first (display_transform.h) and solve in metres.

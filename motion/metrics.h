@@ -4,9 +4,11 @@
 // Used by `temos-viz eval`, the training loop's validation and the GUI's comparison panel.
 // Protocol, as the release: ground truth and generated motion each go through the forward feature
 // transform (unnormalised, same HeadingMode quirk) and an explicit inverse, then /1000 to metres.
-// The pair is compared over the common length (min of the frame counts). When the two rates
-// differ, the generated motion is first resampled linearly to the ground truth's rate (the official
-// protocol upsamples the 12.5-fps output x8 to the 100 Hz ground truth, which is the same thing).
+// The pair is compared over the common length (min of the frame counts): both motions are cut to
+// it BEFORE the transform, so floors and first-frame canonicalisation see only compared frames (the
+// release evaluates each sequence on its own, unpadded). When the two rates differ, the generated
+// motion is first resampled linearly to the ground truth's rate (the official protocol upsamples
+// the 12.5-fps output x8 to the 100 Hz ground truth, which is the same thing).
 // Compared quantities per frame:
 //   root   (traj_x, root_y, traj_z)                 traj  (traj_x, traj_z)
 //   local  the 20 local joints (features 1..60)     global all 21 joints, canonicalised

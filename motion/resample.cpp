@@ -4,9 +4,19 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace tv {
 namespace {
+
+// Longest output we agree to allocate (about 5 GB of joints; 28 hours at 100 fps): a corrupt
+// frame rate or frame count must fail cleanly instead of exhausting memory.
+constexpr double kMaxOutputFrames = 20'000'000.0;
+
+void check_size(double frames, const char* what) {
+    if (!(frames <= kMaxOutputFrames))
+        throw std::length_error(std::string(what) + ": the result would have more than 20 million frames");
+}
 
 // Copies everything but the joints (label, provenance) and sets the new rate and length.
 Motion like(const Motion& src, int frames, float fps) {
@@ -41,6 +51,7 @@ Motion decimate(const Motion& motion, int factor) {
 Motion upsample_linear(const Motion& motion, int factor) {
     if (factor < 1) throw std::invalid_argument("upsample_linear: factor must be >= 1");
     const int T = motion.frames();
+    check_size(T == 0 ? 0.0 : (T - 1.0) * factor + 1.0, "upsample_linear");
     const int out = T == 0 ? 0 : (T - 1) * factor + 1;
     Motion m = like(motion, out, motion.fps * static_cast<float>(factor));
     for (int i = 0; i < out; ++i) blend_into(motion, i / factor, static_cast<double>(i % factor) / factor, m, i);
@@ -57,6 +68,7 @@ Motion resample_linear(const Motion& motion, float target_fps) {
     // (with a small tolerance so that 100 -> 12.5 keeps the frame that lands exactly on the end).
     const double ratio = static_cast<double>(motion.fps) / static_cast<double>(target_fps);
     const double last = static_cast<double>(T - 1);
+    check_size(std::floor(last / ratio * (1.0 + 1e-6) + 1e-9) + 1.0, "resample_linear");
     const int out = static_cast<int>(std::floor(last / ratio * (1.0 + 1e-6) + 1e-9)) + 1;
     Motion m = like(motion, out, target_fps);
     for (int i = 0; i < out; ++i) {

@@ -6,7 +6,8 @@
 //
 // Timing convention: frame i of a motion at rate f is at time i / f, so a motion of T frames lasts
 // (T - 1) / f seconds (Motion::duration_seconds). Resampling keeps the first frame at t = 0 and
-// never extrapolates past the last input frame.
+// never extrapolates past the last input frame. Results longer than 20 million frames throw
+// std::length_error (a corrupt rate must not exhaust memory).
 #pragma once
 
 #include "motion/motion.h"

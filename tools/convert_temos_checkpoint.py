@@ -7,7 +7,8 @@ tensor or a plain container (so a checkpoint also cannot run code while it is re
 
 Where the inputs come from (the official release, github.com/Mathux/TEMOS):
   RUN    pretrained_models/kit-mmm-xyz/3l49g7hv   from the release's
-         prepare/download_pretrained_models.sh (pretrained_models.tgz); holds checkpoints/last.ckpt
+         prepare/download_pretrained_models.sh (pretrained_models.tgz, md5
+         201c4344ac70bce60035fdf46dc8c247); holds checkpoints/last.ckpt
          and .hydra/config.yaml. Only the kit-mmm-xyz run (MMM skeleton, rifke features) fits.
   STATS  deps/transforms/joints2jfeats/rifke/kit-mmm-xyz   in the release's repository (mean.pt,
          std.pt: the feature statistics, which are not inside the checkpoint).
@@ -134,7 +135,7 @@ class CheckpointUnpickler(pickle.Unpickler):
         if module in ("torch._utils", "torch._tensor") and name in (
                 "_rebuild_tensor", "_rebuild_tensor_v2"):
             return _rebuild_tensor
-        if module == "torch._utils" and name == "_rebuild_parameter":
+        if module == "torch._utils" and name in ("_rebuild_parameter", "_rebuild_parameter_with_state"):
             return _rebuild_parameter
         if module in ("torch._utils", "torch._tensor") and name == "_rebuild_from_type_v2":
             return lambda func, new_type, args, state: func(*args)  # tensor subclasses: plain
@@ -457,8 +458,7 @@ def convert(args):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--run", required=True, help="official run folder (pretrained_models/kit-mmm-xyz/3l49g7hv)")
     p.add_argument("--stats", required=True, help="deps/transforms/joints2jfeats/rifke/kit-mmm-xyz")
     p.add_argument("--vocab", required=True, help="DistilBERT's vocab.txt (distilbert-base-uncased)")

@@ -116,9 +116,10 @@ void frame_points(Camera& camera, const std::vector<glm::vec3>& points, float as
     for (const glm::vec3& p : points) box.add(p);
     glm::vec3 target = box.center();
     float distance = 0.05f;
+    constexpr int kRounds = 12;
     // Distance so every point fits, then re-centre the projected extent and fit again: converges
     // in a few rounds because the correction shrinks with the asymmetry of the perspective.
-    for (int round = 0; round < 6; ++round) {
+    for (int round = 0; round < kRounds; ++round) {
         distance = 0.05f;
         for (const glm::vec3& p : points) {
             const glm::vec3 d = p - target;
@@ -126,7 +127,7 @@ void frame_points(Camera& camera, const std::vector<glm::vec3>& points, float as
             distance = std::max(distance, z + std::abs(x) / tx);
             distance = std::max(distance, z + std::abs(y) / ty);
         }
-        if (round == 5) break;
+        if (round == kRounds - 1) break;
         float xmin = 1e30f, xmax = -1e30f, ymin = 1e30f, ymax = -1e30f;
         for (const glm::vec3& p : points) {
             const glm::vec3 d = p - target;

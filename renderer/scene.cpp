@@ -13,6 +13,45 @@
 
 namespace tv {
 
+namespace {
+
+// Main direction of travel of the visible roots on the floor, (x, z), unit length: the principal
+// axis of all root positions (robust to paths that curve or come back), signed by the overall
+// first-to-last displacement. `spread`: RMS distance of the roots from their mean, metres.
+glm::vec2 travel_direction(const Scene& scene, float& spread) {
+    glm::vec2 mean(0.0f), displacement(0.0f);
+    int n = 0;
+    for (const SceneMotion& m : scene.motions) {
+        if (!m.visible || m.frames() == 0) continue;
+        for (int f = 0; f < m.frames(); ++f) {
+            mean += glm::vec2(m.at(f, kRoot).x, m.at(f, kRoot).z);
+            ++n;
+        }
+        displacement += glm::vec2(m.at(m.frames() - 1, kRoot).x - m.at(0, kRoot).x, m.at(m.frames() - 1, kRoot).z - m.at(0, kRoot).z);
+    }
+    spread = 0.0f;
+    if (n == 0) return glm::vec2(0.0f, 1.0f);
+    mean /= static_cast<float>(n);
+    float sxx = 0, sxz = 0, szz = 0;
+    for (const SceneMotion& m : scene.motions) {
+        if (!m.visible) continue;
+        for (int f = 0; f < m.frames(); ++f) {
+            const glm::vec2 d = glm::vec2(m.at(f, kRoot).x, m.at(f, kRoot).z) - mean;
+            sxx += d.x * d.x;
+            sxz += d.x * d.y;
+            szz += d.y * d.y;
+        }
+    }
+    spread = std::sqrt((sxx + szz) / n);
+    const float angle = 0.5f * std::atan2(2.0f * sxz, sxx - szz);  // principal axis of the covariance
+    glm::vec2 axis(std::cos(angle), std::sin(angle));
+    if (glm::dot(axis, displacement) < 0.0f) axis = -axis;
+    return axis;
+}
+
+}  // namespace
+
+
 SceneLayout parse_scene_layout(const std::string& text) {
     if (text == "overlay") return SceneLayout::kOverlay;
     if (text == "row") return SceneLayout::kRow;
@@ -70,13 +109,17 @@ std::vector<glm::vec3> layout_offsets(const Scene& scene) {
     std::vector<glm::vec3> offsets(scene.motions.size(), glm::vec3(0.0f));
     if (scene.options.layout != SceneLayout::kRow) return offsets;
     const float gap = std::max(0.0f, scene.options.row_gap);
-    // Widths of the visible motions along X; slots are laid out left to right and the row is
-    // centred on x = 0.
+    // Lanes side by side: along X, unless the motions mostly travel along X, then along Z.
+    float spread = 0.0f;
+    const glm::vec2 travel = travel_direction(scene, spread);
+    const int axis = (spread > 0.15f && std::abs(travel.x) > std::abs(travel.y)) ? 2 : 0;
+    // Extents of the visible motions along that axis; slots follow each other and the row is
+    // centred on 0.
     float total = 0.0f;
     int visible = 0;
     for (const SceneMotion& m : scene.motions)
         if (m.visible && !m.bounds.empty()) {
-            total += m.bounds.size().x;
+            total += m.bounds.size()[axis];
             ++visible;
         }
     if (visible == 0) return offsets;
@@ -85,10 +128,9 @@ std::vector<glm::vec3> layout_offsets(const Scene& scene) {
     for (size_t i = 0; i < scene.motions.size(); ++i) {
         const SceneMotion& m = scene.motions[i];
         if (!m.visible || m.bounds.empty()) continue;
-        const float width = m.bounds.size().x;
-        // Each motion keeps its own Z (forward progress stays comparable); only X moves.
-        offsets[i] = glm::vec3(cursor - m.bounds.min.x, 0.0f, 0.0f);
-        cursor += width + gap;
+        // Only the lane axis moves: progress along the other one stays comparable.
+        offsets[i][axis] = cursor - m.bounds.min[axis];
+        cursor += m.bounds.size()[axis] + gap;
     }
     return offsets;
 }
@@ -127,45 +169,18 @@ glm::vec3 scene_current_root(const Scene& scene) {
 
 float scene_preferred_azimuth(const Scene& scene) {
     constexpr float kDeg = 180.0f / 3.14159265358979f;
-    // Main direction of travel: the principal axis of all visible root positions on the floor
-    // (robust to paths that curve or come back), signed by the first-to-last displacement.
-    glm::vec2 mean(0.0f);
-    int n = 0;
-    for (const SceneMotion& m : scene.motions)
-        if (m.visible)
-            for (int f = 0; f < m.frames(); ++f) {
-                mean += glm::vec2(m.at(f, kRoot).x, m.at(f, kRoot).z);
-                ++n;
-            }
-    if (n == 0) return 35.0f;
-    mean /= static_cast<float>(n);
-    float sxx = 0, sxz = 0, szz = 0;
-    glm::vec2 displacement(0.0f);
-    const SceneMotion* first = nullptr;
+    float spread = 0.0f;
+    const glm::vec2 axis = travel_direction(scene, spread);
+    if (spread > 0.15f) return std::atan2(axis.x, axis.y) * kDeg + 60.0f;
+    // In place: face the first visible body. Forward = up x (right hip - left hip), display frame.
     for (const SceneMotion& m : scene.motions) {
         if (!m.visible || m.frames() == 0) continue;
-        if (!first) first = &m;
-        displacement += glm::vec2(m.at(m.frames() - 1, kRoot).x - m.at(0, kRoot).x, m.at(m.frames() - 1, kRoot).z - m.at(0, kRoot).z);
-        for (int f = 0; f < m.frames(); ++f) {
-            const glm::vec2 d = glm::vec2(m.at(f, kRoot).x, m.at(f, kRoot).z) - mean;
-            sxx += d.x * d.x;
-            sxz += d.x * d.y;
-            szz += d.y * d.y;
-        }
+        const glm::vec3 hips = m.at(0, kRH) - m.at(0, kLH);
+        const glm::vec3 forward(-hips.z, 0.0f, hips.x);
+        if (glm::length(forward) < 1e-6f) break;
+        return std::atan2(forward.x, forward.z) * kDeg + 35.0f;
     }
-    const float spread = std::sqrt((sxx + szz) / n);  // metres
-    if (spread > 0.15f) {
-        // Principal axis of the 2x2 covariance.
-        const float angle = 0.5f * std::atan2(2.0f * sxz, sxx - szz);
-        glm::vec2 axis(std::cos(angle), std::sin(angle));  // (x, z)
-        if (glm::dot(axis, displacement) < 0.0f) axis = -axis;
-        return std::atan2(axis.x, axis.y) * kDeg + 60.0f;
-    }
-    // In place: face the body. Forward = up x (right hip - left hip) in the display frame.
-    const glm::vec3 hips = first->at(0, kRH) - first->at(0, kLH);
-    const glm::vec3 forward(-hips.z, 0.0f, hips.x);
-    if (glm::length(forward) < 1e-6f) return 35.0f;
-    return std::atan2(forward.x, forward.z) * kDeg + 35.0f;
+    return 35.0f;
 }
 
 CameraScene camera_scene(const Scene& scene) {

@@ -23,7 +23,8 @@ namespace tv {
 
 enum class SceneLayout {
     kOverlay,  // every motion where it is
-    kRow,      // side by side along +X, spaced automatically so their whole paths never overlap
+    kRow,      // side by side in lanes (along X, or along Z when the motions travel along X),
+               // spaced automatically so their whole paths never overlap
 };
 
 // Parses --layout ("overlay" | "row"); throws InputError naming --layout.
@@ -72,8 +73,8 @@ struct SceneStyle {
     glm::vec3 contact_planted{0.10f, 0.75f, 0.25f};    // foot on the ground and still: green
     glm::vec3 contact_sliding{0.95f, 0.10f, 0.60f};    // foot on the ground but moving: magenta
     glm::vec3 label{0.15f, 0.15f, 0.17f};
-    float bone_radius = 0.026f;   // metres
-    float joint_radius = 0.036f;
+    float bone_radius = 0.030f;   // metres
+    float joint_radius = 0.040f;
     float trajectory_width = 0.035f;
 };
 
@@ -100,8 +101,9 @@ void assign_default_tints(Scene& scene);
 glm::vec3 palette_color(int index);
 
 // Offsets added to each motion (display frame): zeros for kOverlay; for kRow, motion i is
-// shifted along X so the X-extents of the whole paths sit side by side with row_gap between them,
-// centred on the origin. Invisible motions get no slot.
+// shifted along the lane axis (X, or Z when the main direction of travel is closer to X) so the
+// extents of the whole paths on that axis sit side by side with row_gap between them, centred on
+// the origin. Invisible motions get no slot.
 std::vector<glm::vec3> layout_offsets(const Scene& scene);
 // Bounds of every visible motion over all frames, offsets applied (what auto-framing fits).
 Bounds scene_bounds(const Scene& scene);

@@ -381,16 +381,22 @@ struct SceneRenderer::Impl {
                     p.y = floor_y;
                     path.push_back(p);
                 }
-                append_ribbon(floor_lines, path, style.trajectory_width, glm::vec4(base, 0.35f));
+                // At least ~2.5 pixels wide however far the camera is (a wide scene's paths would
+                // otherwise vanish).
+                const float pixel = 2.0f * camera.distance * std::tan(camera.fov_y_deg * kPi / 360.0f) / height * pixel_ratio;
+                const float w = std::max(style.trajectory_width, 2.5f * pixel);
+                append_ribbon(floor_lines, path, w, glm::vec4(base, 0.35f));
                 std::vector<glm::vec3> done(path.begin(), path.begin() + now + 1);
-                append_ribbon(floor_lines, done, style.trajectory_width, glm::vec4(base, 0.9f));
-                append_disc(floor_lines, path[now], style.trajectory_width * 1.6f, glm::vec4(base, 0.95f));
+                append_ribbon(floor_lines, done, w, glm::vec4(base, 0.9f));
+                append_disc(floor_lines, path[now], w * 1.6f, glm::vec4(base, 0.95f));
             }
         }
 
-        // Labels above the heads (at the last shown pose), in pixels.
+        // Labels above the heads (at the last shown pose), in pixels; a label that would overlap
+        // one already placed moves up a line.
         if (scene.options.labels) {
             const float scale = std::max(1.0f, std::floor(height / 270.0f + 0.5f));
+            std::vector<glm::vec4> placed;  // x0, y0, x1, y1
             for (size_t i = 0; i < scene.motions.size(); ++i) {
                 const SceneMotion& m = scene.motions[i];
                 if (!m.visible || m.frames() == 0 || m.label.empty()) continue;
@@ -402,8 +408,20 @@ struct SceneRenderer::Impl {
                 std::string text = m.label;
                 if (text.size() > 60) text = text.substr(0, 57) + "...";
                 const float w = stb_easy_font_width(&text[0]) * scale;
+                const float line = 11.0f * scale;
                 const glm::vec3 color = m.tint_strength > 0.0f ? m.tint * 0.75f : style.label;
-                append_text(labels, text, std::floor(sx - 0.5f * w), std::floor(sy - 8.0f * scale), scale, glm::vec4(color, 1.0f));
+                // Kept inside the image.
+                const float x = std::clamp(sx - 0.5f * w, 4.0f * scale, std::max(4.0f * scale, width - w - 4.0f * scale));
+                float y = std::clamp(sy - 8.0f * scale, 4.0f * scale, height - 12.0f * scale);
+                for (int attempt = 0; attempt < 8; ++attempt) {
+                    bool overlaps = false;
+                    for (const glm::vec4& r : placed)
+                        overlaps = overlaps || (x < r.z && x + w > r.x && y < r.w && y + line > r.y);
+                    if (!overlaps || y - line < 0.0f) break;
+                    y -= line;
+                }
+                placed.emplace_back(x - 2.0f * scale, y, x + w + 2.0f * scale, y + line);
+                append_text(labels, text, std::floor(x), std::floor(y), scale, glm::vec4(color, 1.0f));
             }
         }
 

@@ -96,9 +96,9 @@ TEST(RendererGolden, DetectsChangedCamera) {
     std::string golden_renderer;
     ASSERT_TRUE(test::load_golden("one_clip_frame20", golden, golden_renderer));
     Camera camera = parse_camera_spec("auto");
-    camera.azimuth_deg += 3.0f;
+    camera.elevation_deg += 2.0f;  // (kAuto picks the azimuth from the scene; the elevation is kept)
     const test::ImageDiff d = test::compare_images(render(one_walker(20), camera), golden);
-    EXPECT_FALSE(d.passes()) << "a 3-degree azimuth change went unnoticed (" << d.failing << " pixels differ)";
+    EXPECT_FALSE(d.passes()) << "a 2-degree elevation change went unnoticed (" << d.failing << " pixels differ)";
 }
 
 TEST(RendererGolden, Deterministic) {

@@ -11,6 +11,7 @@
 #include <ATen/CPUGeneratorImpl.h>
 #include <torch/torch.h>
 
+#include "model/glove_backbone.h"
 #include "model/temos_net.h"
 #include "model/temos_net_torch.h"
 #include "motion/error.h"
@@ -214,6 +215,9 @@ std::unique_ptr<Temos> Temos::load(const std::string& dir, const TemosParams& pa
     impl->heading = config.features.heading_mode == "hips_shoulders" ? HeadingMode::kHipsShoulders
                                                                      : HeadingMode::kOfficialKneesElbows;
 
+    // The "glove" kind (issue 5, model/glove_backbone.cpp) registers itself here explicitly: a static
+    // initialiser in a static library only runs when its object file happens to be linked in.
+    net::register_glove_backbone();
     auto hooks = net::text_encoder_kind(arch.text_kind);
     impl->tokenizer = hooks.make_tokenizer(impl->bundle);
 

@@ -376,6 +376,27 @@ TEST(GltfExport, RoundTripOnBandaiClips) {
     }
 }
 
+// The two CMU clips of the shared fixtures (a second skeleton, 120 fps, dancing and jumping).
+TEST(GltfExport, RoundTripOnCmuClips) {
+    const std::string data = test::shared_data_dir();
+    TV_REQUIRE_DATA(data, "shared data (CMU fixtures)");
+    for (const std::string& clip : test::list_files(data + "/fixtures/cmu", ".bvh")) {
+        const Motion m = load_motion_file(clip);
+        const std::string dir = test::make_temp_dir("cmu");
+        for (bool exact : {false, true}) {
+            const std::string out = dir + (exact ? "/exact.glb" : "/clip.glb");
+            export_gltf(out, {m}, {exact, 0});
+            const tinygltf::Model model = load(out);
+            const std::vector<Motion> expected = prepare_motions_for_export({m}, 0);
+            const FkError e = compare_positions(expected[0].joints, file_fk(model, read_animation(model, model.animations[0])));
+            std::printf("%s (%d frames)%s: FK error mean %.3f cm, max %.3f cm\n", fs::path(clip).filename().c_str(), m.frames(),
+                        exact ? " --exact" : "", 100 * e.mean, 100 * e.max);
+            EXPECT_LT(e.max, exact ? 1e-4 : 0.10);
+            EXPECT_LT(e.mean, exact ? 1e-5 : 0.01);
+        }
+    }
+}
+
 TEST(GltfExport, BadInputThrowsAndWritesNothing) {
     const std::string dir = test::make_temp_dir("gltf_bad");
     Motion nan = test::synthetic_walk(10);

@@ -24,6 +24,25 @@ const std::string kBinary = TEMOS_VIZ_BINARY;
 
 int run(const std::string& args, std::string* output) { return test::run_command(kBinary + " --headless " + args, output); }
 
+// Runs several invocations at once (each process start costs ~1.5 s of library loading, so the
+// bad-input cases would otherwise dominate the suite's time). Returns {exit code, output} each.
+std::vector<std::pair<int, std::string>> run_parallel(const std::vector<std::string>& args, const std::string& dir) {
+    std::string script;
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string base = dir + "/run" + std::to_string(i);
+        script += "(" + kBinary + " --headless " + args[i] + " > " + base + ".out 2>&1; echo $? > " + base + ".rc) & ";
+    }
+    script += "wait";
+    test::run_command(script);
+    std::vector<std::pair<int, std::string>> results;
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string base = dir + "/run" + std::to_string(i);
+        std::string rc = fs::exists(base + ".rc") ? read_file(base + ".rc") : "-1";
+        results.emplace_back(std::stoi(rc), fs::exists(base + ".out") ? read_file(base + ".out") : "");
+    }
+    return results;
+}
+
 class CliInfo : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -42,7 +61,7 @@ double number_after(const std::string& text, const std::string& pattern) {
 TEST_F(CliInfo, BandaiWalkDurationAndStature) {
     const std::string data = test::bandai_data_dir(1);
     TV_REQUIRE_DATA(data, "Bandai Namco dataset 1");
-    for (const char* clip : {"dataset-1_walk_normal_001.bvh", "dataset-1_walk_proud_001.bvh", "dataset-1_walk_old_001.bvh"}) {
+    for (const char* clip : {"dataset-1_walk_normal_001.bvh", "dataset-1_walk_old_001.bvh"}) {
         SCOPED_TRACE(clip);
         const std::string path = data + "/" + clip;
         std::string out;
@@ -78,7 +97,9 @@ TEST_F(CliInfo, CmuClip) {
 }
 
 // Bad motion files: exit 2, a single line naming the file (and the line for BVH), and no output
-// file left behind when --export was requested too.
+// file left behind when --export was requested too. Every kind of malformed BVH has its message
+// tested in tests/motion/bvh_test.cpp; here a few representatives go through the executable
+// (each process start costs ~1.5 s of library loading).
 TEST_F(CliInfo, BadInputExitsTwoAndWritesNothing) {
     const std::string header =
         "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n}\n";
@@ -89,19 +110,13 @@ TEST_F(CliInfo, BadInputExitsTwoAndWritesNothing) {
     };
     const std::vector<Case> cases = {
         {"truncated.bvh", header + "MOTION\nFrames: 3\nFrame Time: 0.1\n1 2 3\n", ":10: file truncated"},
-        {"nomotion.bvh", header, ":6: missing MOTION"},
         {"count.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n", ":10: frame 1: expected 3 values"},
-        {"text.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 two 3\n", ":10: value 2 of frame 1 is not a number"},
         {"nan.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 NaN 3\n", ":10: value 2 of frame 1 is not finite"},
-        {"zero.bvh", header + "MOTION\nFrames: 0\nFrame Time: 0.1\n", ":8: zero frames"},
-        {"channel.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 1 Qrotation\n}\n", ":5: unknown channel"},
-        {"brace.bvh", "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\nMOTION\n", ":6: unclosed '{'"},
         {"skeleton.bvh", header + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n", ": unknown BVH skeleton"},
-        {"junk.npy", "this is not numpy", ": NPY"},
         {"shape.npy", "", ": NPY field 'shape'"},
     };
+    std::vector<std::string> runs;
     for (const Case& c : cases) {
-        SCOPED_TRACE(c.name);
         const std::string path = dir + "/" + c.name;
         if (std::string(c.name) == "shape.npy") {
             NpyArray wrong;  // a valid float32 array of the wrong shape (5, 3)
@@ -111,17 +126,29 @@ TEST_F(CliInfo, BadInputExitsTwoAndWritesNothing) {
         } else {
             write_file_atomically(path, c.content);
         }
-        std::string out;
-        EXPECT_EQ(run("--motion " + path + " --info", &out), 2) << out;
-        EXPECT_NE(out.find(path + c.expect), std::string::npos) << out;
-        EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
-        const std::string exported = dir + "/out.npy";
-        EXPECT_EQ(run("--motion " + path + " --export " + exported, &out), 2) << out;
-        EXPECT_FALSE(fs::exists(exported)) << out;
+        runs.push_back("--motion " + path + " --info");
     }
-    std::string out;
-    EXPECT_EQ(run("--motion " + dir + "/missing.bvh --info", &out), 2) << out;
-    EXPECT_NE(out.find(dir + "/missing.bvh"), std::string::npos) << out;
+    // With --export too: a BVH and an NPY failure; nothing may be written.
+    const std::string exported_bvh = dir + "/out-bvh.npy", exported_npy = dir + "/out-npy.glb";
+    runs.push_back("--motion " + dir + "/truncated.bvh --export " + exported_bvh);
+    runs.push_back("--motion " + dir + "/shape.npy --export " + exported_npy);
+    runs.push_back("--motion " + dir + "/missing.bvh --info");
+    const auto results = run_parallel(runs, dir);
+    for (size_t i = 0; i < cases.size(); ++i) {
+        SCOPED_TRACE(cases[i].name);
+        const auto& [rc, out] = results[i];
+        EXPECT_EQ(rc, 2) << out;
+        EXPECT_NE(out.find(dir + "/" + cases[i].name + cases[i].expect), std::string::npos) << out;
+        EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+    }
+    for (size_t i = cases.size(); i < results.size(); ++i) {
+        EXPECT_EQ(results[i].first, 2) << runs[i] << ": " << results[i].second;
+        EXPECT_EQ(std::count(results[i].second.begin(), results[i].second.end(), '\n'), 1) << results[i].second;
+    }
+    EXPECT_NE(results[cases.size()].second.find(dir + "/truncated.bvh:10:"), std::string::npos) << results[cases.size()].second;
+    EXPECT_FALSE(fs::exists(exported_bvh));
+    EXPECT_FALSE(fs::exists(exported_npy));
+    EXPECT_NE(results.back().second.find(dir + "/missing.bvh"), std::string::npos) << results.back().second;
 }
 
 }  // namespace

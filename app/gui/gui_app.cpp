@@ -247,6 +247,10 @@ struct GuiApp::Impl {
     double model_load_seconds = 0;
     bool model_is_glove = false;
 
+    // What the viewport texture shows; the 3D pass is skipped when nothing in it changed (the
+    // motion advances at 12.5 fps, the window redraws at 60: most frames reuse the texture).
+    std::vector<float> drawn_signature;
+
     // Scene cache: prepared motions by sample id.
     std::map<int, SceneMotion> prepared;
     int prepared_version = -1;
@@ -1203,6 +1207,14 @@ struct GuiApp::Impl {
         size.y = std::max(size.y, 16.0f);
         const ImVec2 origin = ImGui::GetCursorScreenPos();
         const int w = static_cast<int>(size.x), h = static_cast<int>(size.y);
+        const std::vector<float> signature = viewport_signature(w, h);
+        if (signature == drawn_signature && viewport_target.width() == w && viewport_target.height() == h) {
+            ImGui::Image(viewport_target.texture_id(), size, ImVec2(0, 1), ImVec2(1, 0));
+            handle_viewport_mouse(size);
+            draw_viewport_overlays(origin, size);
+            return;
+        }
+        drawn_signature = signature;
         Scene scene = build_scene();
         viewport_target.bind(w, h);
         const double r0 = bench ? (glFinish(), now_seconds()) : 0.0;
@@ -1225,8 +1237,22 @@ struct GuiApp::Impl {
         ViewportTarget::unbind();
         ImGui::Image(viewport_target.texture_id(), size, ImVec2(0, 1), ImVec2(1, 0));
         handle_viewport_mouse(size);
+        draw_viewport_overlays(origin, size);
+    }
 
-        // Overlays: what is shown, what is running, what went wrong.
+    // Everything the 3D picture depends on, flattened.
+    std::vector<float> viewport_signature(int w, int h) const {
+        const Camera& c = camera;
+        const SceneOptions& o = scene_options;
+        return {static_cast<float>(w), static_cast<float>(h), static_cast<float>(timeline.frame()),
+                static_cast<float>(samples_version), static_cast<float>(c.mode), c.azimuth_deg, c.elevation_deg,
+                c.distance, c.target.x, c.target.y, c.target.z, static_cast<float>(c.auto_target), c.fov_y_deg,
+                static_cast<float>(o.layout), static_cast<float>(o.foot_contact), static_cast<float>(o.trajectory),
+                static_cast<float>(o.grid), static_cast<float>(o.labels)};
+    }
+
+    // Overlays: what is shown, what is running.
+    void draw_viewport_overlays(const ImVec2& origin, const ImVec2& size) {
         ImDrawList* dl = ImGui::GetWindowDrawList();
         const ImU32 ink = IM_COL32(40, 42, 48, 255);
         if (samples.empty()) {
@@ -1318,7 +1344,7 @@ struct GuiApp::Impl {
         ImGui::Text("%s", name);
         ImGui::SameLine(24);
         if (e.is_file) {
-            ImGui::SetNextItemWidth(-64);
+            ImGui::SetNextItemWidth(-76);
             std::string shown = fs::path(e.value).filename().string();
             ImGui::InputText("##file", &shown, ImGuiInputTextFlags_ReadOnly);
             if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", e.value.c_str());
@@ -1326,11 +1352,11 @@ struct GuiApp::Impl {
             if (ImGui::Button("...", ImVec2(26, 0)))
                 dialog.open_file(purpose, "Interpolation end: a motion file", settings.last_dir, {".bvh", ".npy", "_fke.csv"});
         } else {
-            ImGui::SetNextItemWidth(-34);
+            ImGui::SetNextItemWidth(-46);
             if (ImGui::InputTextWithHint("##text", "a sentence", &e.value, ImGuiInputTextFlags_EnterReturnsTrue)) request_interp_alpha();
         }
         ImGui::SameLine(0, 3);
-        if (ImGui::Button(e.is_file ? "T" : "F", ImVec2(26, 0))) {
+        if (ImGui::Button(e.is_file ? "text" : "file", ImVec2(40, 0))) {
             e.is_file = !e.is_file;
             e.value.clear();
             if (e.is_file)
@@ -1706,6 +1732,10 @@ struct GuiApp::Impl {
                 timeline.pause();
             } else if (c.name == "interp_a") {
                 interp_a = {false, c.arg};
+            } else if (c.name == "interp_a_file") {
+                interp_a = {true, c.arg};
+            } else if (c.name == "import") {
+                request_import(c.arg);
             } else if (c.name == "interp_b") {
                 interp_b = {false, c.arg};
             } else if (c.name == "interp_alpha") {

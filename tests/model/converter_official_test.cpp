@@ -6,6 +6,7 @@
 // python3-torch: the test skips with a message when it is missing (the rest of the suite does not need Python).
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -90,6 +91,8 @@ print("SUMS", " ".join(repr(float(sd[n].double().sum())) for n in sys.argv[4:]))
         for (float v : b.weights.to_float32(b.weights.at(n))) sum += v;
         EXPECT_NEAR(sum, expected, 1e-9 * (1.0 + std::abs(expected))) << n;
     }
+    // The fake release and the bundle are 660 MB: do not leave them in /tmp when all went well.
+    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -77,6 +77,7 @@ CliParams parse_cli(const std::vector<std::string>& args) {
         else if (arg == "--headless") p.headless = true;
         else if (arg == "--verbose" || arg == "-v") p.verbose = true;
         else if (arg == "--motion") p.motion_files.push_back(cur.value(arg));
+        else if (arg == "--bvh-mapping") p.bvh_mapping = cur.value(arg);
         else if (arg == "--text") p.texts.push_back(cur.value(arg));
         else if (arg == "--interpolate") {
             p.interpolate.push_back(cur.value(arg));
@@ -155,6 +156,8 @@ Usage:
 Motion sources (any number, combined in order):
   --motion FILE           a BVH, NPY ([T,21,3] at 100 fps, [T,22|52,3] SMPL, [T,64] features)
                           or KIT {id}_fke.csv motion
+  --bvh-mapping FILE      JSON joint mapping (MMM code -> BVH joint) for BVH skeletons other than
+                          the built-in Bandai Namco and CMU presets
   --text "SENTENCE"       generate from text with the model
   --interpolate A B       latent interpolation; A and B are texts or motion files
 

@@ -28,6 +28,7 @@ struct CliParams {
     std::vector<std::string> motion_files;
     std::vector<std::string> texts;
     std::vector<std::string> interpolate;  // exactly two when given: texts or motion files
+    std::string bvh_mapping;               // --bvh-mapping FILE: JSON joint mapping for BVH motions
 
     // Generation.
     std::string model_dir;  // empty: the embedded default model

@@ -12,7 +12,9 @@ namespace {
 
 std::vector<Motion> gather_motions(const CliParams& params) {
     std::vector<Motion> motions;
-    for (const std::string& path : params.motion_files) motions.push_back(load_motion_file(path));
+    ImportOptions import_options;
+    import_options.mapping_path = params.bvh_mapping;
+    for (const std::string& path : params.motion_files) motions.push_back(load_motion_file(path, import_options));
     if (!params.texts.empty() || !params.interpolate.empty()) {
         std::vector<Motion> generated = generate_motions(params);
         motions.insert(motions.end(), generated.begin(), generated.end());

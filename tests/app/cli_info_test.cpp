@@ -96,6 +96,27 @@ TEST_F(CliInfo, CmuClip) {
     EXPECT_LE(stature, 1.9) << out;
 }
 
+// --bvh-mapping FILE: a custom JSON joint mapping; its errors name the mapping file and field.
+TEST_F(CliInfo, CustomBvhMapping) {
+    const std::string data = test::shared_data_dir();
+    TV_REQUIRE_DATA(data, "shared data (CMU fixtures)");
+    const std::string clip = data + "/fixtures/cmu/131_02.bvh";
+    write_file_atomically(dir + "/good.json", R"({"base": "cmu", "joints": {"root": "Hips"}})");
+    write_file_atomically(dir + "/bad.json", R"({"base": "cmu", "joints": {"LK": "LeftKneeX"}})");
+    write_file_atomically(dir + "/code.json", R"({"base": "cmu", "joints": {"Knee": "LeftKnee"}})");
+    const auto r = run_parallel({"--motion " + clip + " --bvh-mapping " + dir + "/good.json --info",
+                                 "--motion " + clip + " --bvh-mapping " + dir + "/bad.json --info",
+                                 "--motion " + clip + " --bvh-mapping " + dir + "/code.json --info"},
+                                dir);
+    EXPECT_EQ(r[0].first, 0) << r[0].second;
+    EXPECT_NE(r[0].second.find("source frames: 1247 at 120 fps"), std::string::npos) << r[0].second;
+    EXPECT_EQ(r[1].first, 2) << r[1].second;
+    EXPECT_NE(r[1].second.find(dir + "/bad.json: joints.LK: BVH joint 'LeftKneeX' not found"), std::string::npos)
+        << r[1].second;
+    EXPECT_EQ(r[2].first, 2) << r[2].second;
+    EXPECT_NE(r[2].second.find(dir + "/code.json: joints.Knee: unknown MMM joint code"), std::string::npos) << r[2].second;
+}
+
 // Bad motion files: exit 2, a single line naming the file (and the line for BVH), and no output
 // file left behind when --export was requested too. Every kind of malformed BVH has its message
 // tested in tests/motion/bvh_test.cpp; here a few representatives go through the executable

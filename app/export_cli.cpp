@@ -102,8 +102,10 @@ void print_fk_summary(const std::string& path, size_t motions, const std::vector
         mean += e.mean / static_cast<double>(errors.size());
         max = std::max(max, e.max);
     }
-    std::fprintf(stderr, "temos-viz: wrote %s: %zu motion%s; FK error of the solved rotations%s: mean %.3f cm, max %.3f cm\n",
-                 path.c_str(), motions, motions == 1 ? "" : "s", exact ? " (exact mode)" : "", 100.0 * mean, 100.0 * max);
+    std::fprintf(stderr, "temos-viz: wrote %s: %zu motion%s; FK error of the solved rotations%s: mean %.3f cm, max %.3f cm%s\n",
+                 path.c_str(), motions, motions == 1 ? "" : "s", exact ? " (exact mode)" : "", 100.0 * mean, 100.0 * max,
+                 // Rotations on a fixed skeleton cannot follow bones whose length changes over time.
+                 !exact && max > 0.02 ? " (bone lengths vary over the motion; --exact reproduces the positions, glTF only)" : "");
 }
 
 }  // namespace

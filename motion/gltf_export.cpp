@@ -344,7 +344,9 @@ void add_animation(tinygltf::Model& model, BufferWriter& writer, const Motion& s
     tinygltf::Value::Object extras;
     extras["index"] = tinygltf::Value(index);
     extras["text"] = text_value(source.provenance.text);
-    extras["seed"] = tinygltf::Value(static_cast<double>(source.provenance.seed));
+    // An integer in the JSON when it fits tinygltf's int (seeds usually do), else a number.
+    const long long seed = source.provenance.seed;
+    extras["seed"] = seed >= INT32_MIN && seed <= INT32_MAX ? tinygltf::Value(static_cast<int>(seed)) : tinygltf::Value(static_cast<double>(seed));
     extras["fact"] = tinygltf::Value(static_cast<double>(source.provenance.fact));
     extras["fps"] = tinygltf::Value(static_cast<double>(solved.fps));
     extras["source_fps"] = tinygltf::Value(static_cast<double>(source.fps));

@@ -82,6 +82,21 @@ TEST(RoundTripReal, EveryBandaiNamco1Clip) {
     EXPECT_LT(s.worst_float32, 1.0);
 }
 
+// The big set too, when scripts/prepare-data.sh 2 has unpacked it (2,902 clips, ~10 s).
+TEST(RoundTripReal, EveryBandaiNamco2ClipWhenUnpacked) {
+    const std::string dir = test::bandai_data_dir(2);
+    TV_REQUIRE_DATA(dir, "Bandai Namco dataset 2 (scripts/prepare-data.sh 1 2)");
+    const std::vector<std::string> files = test::list_files(dir, ".bvh");
+    ASSERT_EQ(files.size(), 2902u);
+    const Summary s = run(files);
+    std::printf("Bandai Namco 2: %d clips, %lld frames at 12.5 fps, max round-trip error %.3g MMM units (mm) in %s\n",
+                s.clips, s.frames, s.worst, s.worst_clip.c_str());
+    std::printf("  (through float32 features, as the network sees them: max %.3g units)\n", s.worst_float32);
+    ::testing::Test::RecordProperty("max_error_mm", std::to_string(s.worst));
+    EXPECT_LT(s.worst, 0.01);
+    EXPECT_LT(s.worst_float32, 1.0);
+}
+
 TEST(RoundTripReal, BothCmuClips) {
     const std::string data = test::shared_data_dir();
     TV_REQUIRE_DATA(data, "shared data (CMU fixtures)");

@@ -70,4 +70,17 @@ void GlfwContext::framebuffer_size(int* width, int* height) const { glfwGetFrame
 void GlfwContext::window_size(int* width, int* height) const { glfwGetWindowSize(window_, width, height); }
 void GlfwContext::set_title(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
 
+void GlfwContext::set_drop_handler(std::function<void(const std::vector<std::string>&)> handler) {
+    drop_handler_ = std::move(handler);
+    // ImGui's GLFW backend keeps its own state elsewhere, so the user pointer is free for this.
+    glfwSetWindowUserPointer(window_, this);
+    glfwSetDropCallback(window_, &GlfwContext::on_drop);
+}
+
+void GlfwContext::on_drop(GLFWwindow* window, int count, const char** paths) {
+    auto* self = static_cast<GlfwContext*>(glfwGetWindowUserPointer(window));
+    if (!self || !self->drop_handler_) return;
+    self->drop_handler_(std::vector<std::string>(paths, paths + count));
+}
+
 }  // namespace tv

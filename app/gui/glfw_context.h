@@ -6,8 +6,10 @@
 // pointer for ImGui's GLFW backend, so files that include the glad loader can include it.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "renderer/gl_context.h"
 
@@ -45,10 +47,14 @@ public:
     void framebuffer_size(int* width, int* height) const;
     void window_size(int* width, int* height) const;
     void set_title(const std::string& title);
+    // Files dropped onto the window (from a file manager), delivered during wait_events().
+    void set_drop_handler(std::function<void(const std::vector<std::string>&)> handler);
 
 private:
     explicit GlfwContext(GLFWwindow* window) : window_(window) {}
+    static void on_drop(GLFWwindow* window, int count, const char** paths);
     GLFWwindow* window_;
+    std::function<void(const std::vector<std::string>&)> drop_handler_;
 };
 
 }  // namespace tv

@@ -355,7 +355,7 @@ struct GuiApp::Impl {
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();
         ImGuiIO& io = ImGui::GetIO();
-        io.ConfigFlags |= ImGuiConfigFlags_NavEnableKeyboard;
+        // No keyboard navigation: Space and the arrow keys belong to the timeline.
         if (scripted) {
             io.IniFilename = nullptr;  // a script never reads or writes the user's layout
         } else {
@@ -367,6 +367,9 @@ struct GuiApp::Impl {
         apply_style();
         ImGui_ImplGlfw_InitForOpenGL(window->window(), true);
         ImGui_ImplOpenGL3_Init("#version 330 core");
+        window->set_drop_handler([this](const std::vector<std::string>& paths) {
+            for (const std::string& p : paths) request_import(p);
+        });
 
         for (const std::string& f : params.motion_files) request_import(f);
         default_dir = default_model_dir();
@@ -472,6 +475,7 @@ struct GuiApp::Impl {
                 app.tokens_for.clear();
                 if (!app.scripted && dir != app.default_dir) app.settings.model_dir = dir;
                 app.set_info("model loaded: " + app.model_kind);
+                app.window->set_title("temos-viz - " + (dir == app.default_dir ? std::string("default model") : dir));
             });
         });
     }
@@ -913,7 +917,8 @@ struct GuiApp::Impl {
                 "G            generate again with a new seed\n"
                 "Mouse        left drag: orbit, right/middle drag: pan,\n"
                 "             wheel: zoom, double click: frame all\n"
-                "Ctrl+O / Ctrl+E / F12   import / export / snapshot");
+                "Ctrl+O / Ctrl+E / F12   import / export / snapshot\n"
+                "Drop BVH/NPY files on the window to import them");
             ImGui::Separator();
             ImGui::TextDisabled("OpenGL: %s", gl_renderer.c_str());
             ImGui::EndMenu();
@@ -925,6 +930,12 @@ struct GuiApp::Impl {
             ImGui::TextDisabled("%s", t.c_str());
         }
         ImGui::EndMainMenuBar();
+    }
+
+    static void wrapped(const ImVec4& colour, const std::string& text) {
+        ImGui::PushStyleColor(ImGuiCol_Text, colour);
+        ImGui::TextWrapped("%s", text.c_str());
+        ImGui::PopStyleColor();
     }
 
     void draw_word_line() {
@@ -961,9 +972,10 @@ struct GuiApp::Impl {
             if (ImGui::IsItemHovered() && (is_unknown || is_outside))
                 ImGui::SetTooltip(is_unknown ? "unknown to the text encoder: it is ignored" : "never seen in training sentences");
         }
-        if (unknown > 0) ImGui::TextColored(kErrorColour, "%d unknown word%s: the model does not see %s.", unknown, unknown == 1 ? "" : "s", unknown == 1 ? "it" : "them");
-        if (outside > 0)
-            ImGui::TextColored(kWarnColour, "Outside the training sentences: expect a loose match.");
+        if (unknown > 0)
+            wrapped(kErrorColour, format("%d unknown word%s: the text encoder does not see %s.", unknown, unknown == 1 ? "" : "s",
+                                         unknown == 1 ? "it" : "them"));
+        if (outside > 0) wrapped(kWarnColour, "Outside the sentences the model was trained on: expect a loose match.");
     }
 
     void draw_prompt_panel() {
@@ -1014,7 +1026,7 @@ struct GuiApp::Impl {
         const int frames = frames_for_duration();
         ImGui::TextDisabled("%d frames", frames);
         if (frames < kTemosTrainedMinFrames || frames > kTemosTrainedMaxFrames)
-            ImGui::TextColored(kWarnColour, "Trained on %d..%d frames: this length is outside.", kTemosTrainedMinFrames, kTemosTrainedMaxFrames);
+            wrapped(kWarnColour, format("Trained on %d..%d frames: this length is outside.", kTemosTrainedMinFrames, kTemosTrainedMaxFrames));
 
         row_label("Samples");
         ImGui::BeginDisabled(mean_latent);
@@ -1299,6 +1311,12 @@ struct GuiApp::Impl {
     }
 
     void draw_timeline() {
+        ImGui::BeginDisabled(timeline.frames() == 0);
+        draw_timeline_controls();
+        ImGui::EndDisabled();
+    }
+
+    void draw_timeline_controls() {
         const float bw = 30;
         if (ImGui::Button("|<", ImVec2(bw, 0))) timeline.set_frame(0);
         ImGui::SameLine(0, 3);
@@ -1528,7 +1546,10 @@ struct GuiApp::Impl {
             }
         }
         const float explained = pca.total_variance > 0 ? 100.0f * (pca.variance[0] + pca.variance[1]) / pca.total_variance : 0;
-        ImGui::TextDisabled("PCA of %d latents, %.0f%% of variance; grey: reference sentences", static_cast<int>(pts.size()), explained);
+        ImGui::TextDisabled("PCA of %d latents (%.0f%% of variance)", static_cast<int>(pts.size()), explained);
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("grey: %s\ncoloured: the samples on screen\nblue line: the interpolation path A-B",
+                              model_is_glove ? "the training phrasings, one per action" : "typical KIT-ML sentences");
     }
 
     void draw_status_bar(const ImVec2& pos, const ImVec2& size) {

@@ -166,6 +166,10 @@ TEST(GuiScript, BadLinesNameFileAndLine) {
     EXPECT_EQ(message("prompt"), "s.txt:1: 'prompt' needs an argument");
     EXPECT_EQ(message("size 10 10"), "s.txt:1: 'size' needs two numbers W H of at least 64, got '10 10'");
     EXPECT_EQ(message("camera sideways"), "s.txt:1: 'camera' takes front|side|top|auto|follow");
+    EXPECT_EQ(message("dialog print"), "s.txt:1: 'dialog' takes import|export|snapshot|model");
+    EXPECT_EQ(message("import"), "s.txt:1: 'import' needs an argument");
+    EXPECT_EQ(message("wait soon"), "s.txt:1: 'wait' takes an optional number, got 'soon'");
+    EXPECT_EQ(message("mean maybe"), "s.txt:1: 'mean' takes on|off");
 }
 
 }  // namespace

@@ -65,11 +65,13 @@ Motion resample_linear(const Motion& motion, float target_fps) {
     const int T = motion.frames();
     if (T == 0) return like(motion, 0, target_fps);
     // Position of output frame i in input frames: i * ratio. Keep every i with i * ratio <= T - 1
-    // (with a small tolerance so that 100 -> 12.5 keeps the frame that lands exactly on the end).
+    // (with a tolerance of 1e-6 output frames so that rounding cannot drop the frame that lands
+    // exactly on the end, e.g. 100 -> 12.5 fps).
     const double ratio = static_cast<double>(motion.fps) / static_cast<double>(target_fps);
     const double last = static_cast<double>(T - 1);
-    check_size(std::floor(last / ratio * (1.0 + 1e-6) + 1e-9) + 1.0, "resample_linear");
-    const int out = static_cast<int>(std::floor(last / ratio * (1.0 + 1e-6) + 1e-9)) + 1;
+    const double span = std::floor(last / ratio + 1e-6);  // last output index
+    check_size(span + 1.0, "resample_linear");
+    const int out = static_cast<int>(span) + 1;
     Motion m = like(motion, out, target_fps);
     for (int i = 0; i < out; ++i) {
         double pos = std::min(i * ratio, last);

@@ -25,7 +25,7 @@ Motion decimate(const Motion& motion, int factor = 8);
 Motion upsample_linear(const Motion& motion, int factor = 8);
 
 // Linear resampling to any rate: output frame i is at time i / target_fps, for all i with
-// i / target_fps <= duration (+ a 1e-6 relative tolerance against rounding), so the output has
+// i / target_fps <= duration (+ 1e-6 output frames of tolerance against rounding), so the output has
 // floor(duration * target_fps) + 1 frames and ends at or before the input's last frame (by less
 // than one output frame). When the ratio is an integer the result equals decimate/upsample_linear.
 // Throws std::invalid_argument if target_fps <= 0 or the motion's fps <= 0.

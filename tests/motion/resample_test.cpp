@@ -105,6 +105,8 @@ TEST(Resample, ArbitraryRatesKeepTheDurationWithoutExtrapolating) {
     EXPECT_EQ(resample_linear(make_motion(0, 30.0f), kTemosFps).frames(), 0);
     EXPECT_THROW(resample_linear(bvh, 0.0f), std::invalid_argument);
     EXPECT_THROW(resample_linear(bvh, -3.0f), std::invalid_argument);
+    // Long motions: one hour at 100 Hz gives exactly the 12.5-fps frame count.
+    EXPECT_EQ(resample_linear(make_motion(360'001, kKitFps), kTemosFps).frames(), 45'001);
     // A corrupt rate (e.g. a BVH Frame Time of 1e-9 s) fails instead of allocating terabytes.
     Motion fast = linear_motion(3, 1e-6f);
     EXPECT_THROW(resample_linear(fast, 100.0f), std::length_error);

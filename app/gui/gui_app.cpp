@@ -1757,6 +1757,10 @@ struct GuiApp::Impl {
                 interp_a = {true, c.arg};
             } else if (c.name == "import") {
                 request_import(c.arg);
+            } else if (c.name == "export") {
+                request_export(c.arg);
+            } else if (c.name == "snapshot") {
+                snapshot(c.arg);
             } else if (c.name == "interp_b") {
                 interp_b = {false, c.arg};
             } else if (c.name == "interp_alpha") {

@@ -22,7 +22,7 @@ const std::map<std::string, Arg>& commands() {
         {"frames", Arg::kNumber},    {"frame", Arg::kNumber},      {"play", Arg::kNone},
         {"pause", Arg::kNone},       {"interp_a", Arg::kText},     {"interp_b", Arg::kText},
         {"interp_alpha", Arg::kNumber}, {"interp_strip", Arg::kNumber}, {"interp_sweep", Arg::kNumber}, {"layout", Arg::kWord},
-        {"camera", Arg::kWord},      {"dialog", Arg::kWord},      {"import", Arg::kText},     {"interp_a_file", Arg::kText},      {"expect_samples", Arg::kNumber}, {"screenshot", Arg::kText},
+        {"camera", Arg::kWord},      {"dialog", Arg::kWord},      {"import", Arg::kText},     {"export", Arg::kText},     {"snapshot", Arg::kText},     {"interp_a_file", Arg::kText},      {"expect_samples", Arg::kNumber}, {"screenshot", Arg::kText},
         {"quit", Arg::kNone},
     };
     return k;

@@ -13,6 +13,8 @@
 //   interp_a TEXT / interp_b TEXT / interp_alpha A / interp_strip K
 //   interp_a_file FILE     end A is a motion file (encoded with the motion encoder)
 //   import FILE            import a motion file (BVH, NPY, KIT fke CSV)
+//   export FILE            export the selected samples (.glb .gltf .bvh .npy), as the dialog would
+//   snapshot FILE          save the viewport as PNG, as the dialog would
 //   interp_sweep N         move the slider through N new positions, each decoded (benchmark)
 //   layout overlay|row     camera front|side|top|auto|follow
 //   dialog import|export|snapshot|model   open that file dialog (for screenshots of it)

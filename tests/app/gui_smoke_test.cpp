@@ -145,6 +145,9 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
                                             "expect_samples 4\n"
                                             "frames 3\n"
                                             "screenshot " + shot + "\n"
+                                            "export " + dir + "/samples.glb\n"
+                                            "snapshot " + dir + "/viewport.png\n"
+                                            "wait 60\n"
                                             "quit\n";
     std::string out;
     const std::string cmd = "XDG_CONFIG_HOME=" + dir + "/config xvfb-run -a -s '-screen 0 1280x720x24' " +
@@ -154,6 +157,13 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     EXPECT_EQ(line_after(out, "gui-script: samples on screen: "), "4") << out;
     ASSERT_TRUE(fs::exists(shot)) << out;
     EXPECT_FALSE(fs::exists(dir + "/config/temos-viz/settings.json")) << "a script must not write the user's settings";
+    // The export and snapshot buttons' code paths: a GLB with the 4 selected motions, a PNG of
+    // the viewport alone (smaller than the window).
+    ASSERT_TRUE(fs::exists(dir + "/samples.glb")) << out;
+    EXPECT_EQ(read_file(dir + "/samples.glb").substr(0, 4), "glTF");
+    const Image view = decode_png(read_file(dir + "/viewport.png"), "viewport.png");
+    EXPECT_GT(view.width, 320);
+    EXPECT_LT(view.width, 1280);
 
     const Image actual = decode_png(read_file(shot), shot);
     ASSERT_EQ(actual.width, 1280);

@@ -116,6 +116,22 @@ TEST(Metrics, ComparesOverTheCommonLengthAndTheGroundTruthRate) {
     expect_all(r.ape, 0, 0, 0, 0, 1e-6, "rates");
 }
 
+TEST(Metrics, AreSymmetricAndRotationInvariant) {
+    const Motion a = test::wandering_motion(50, 21), b = test::wandering_motion(50, 22);
+    const MotionMetrics ab = compute_metrics(a, b), ba = compute_metrics(b, a);
+    EXPECT_GT(ab.ape.mean_global, 0.01);
+    EXPECT_NEAR(ab.ape.root, ba.ape.root, 1e-12);
+    EXPECT_NEAR(ab.ape.mean_local, ba.ape.mean_local, 1e-12);
+    EXPECT_NEAR(ab.ave.mean_global, ba.ave.mean_global, 1e-12);
+    // Rotating the generated motion about the vertical axis (any centre) changes nothing either:
+    // canonicalisation removes the first frame's heading.
+    Motion r = b;
+    for (glm::vec3& p : r.joints) p = test::yaw_rotate(p - glm::vec3(300.0f, 0.0f, 0.0f), 2.2);
+    const MotionMetrics ar = compute_metrics(a, r);
+    EXPECT_NEAR(ar.ape.mean_global, ab.ape.mean_global, 1e-6);
+    EXPECT_NEAR(ar.ave.traj, ab.ave.traj, 1e-6);
+}
+
 TEST(Metrics, RejectsDegeneratePairs) {
     const Motion one = test::straight_walk(1, 10.0f), m = test::straight_walk(10, 10.0f);
     EXPECT_THROW(compute_metrics(one, m), std::invalid_argument);

@@ -17,7 +17,9 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <thread>
 
+#include <time.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -33,23 +35,39 @@ namespace {
 
 const char* kTextA = "a person walks forward";
 const char* kTextB = "a person jumps up and down";
-constexpr int kRepeats = 20;
+constexpr int kRepeats = 10;
 
 struct Timing {
-    double median_ms = 0, p95_ms = 0;
+    double median_ms = 0, p95_ms = 0, cpu_median_ms = 0;
 };
 
+double process_cpu_ms() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+double median(std::vector<double> t) {
+    std::sort(t.begin(), t.end());
+    return t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+}
+
+// Wall-clock median and p95, and the median of process CPU time: on a shared machine the CPU
+// time of a 1-thread run is the figure least disturbed by other processes.
 Timing time_it(const std::function<void()>& fn, int repeats) {
     for (int i = 0; i < 2; ++i) fn();
-    std::vector<double> t;
+    std::vector<double> t, cpu;
     for (int i = 0; i < repeats; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = process_cpu_ms();
         fn();
         t.push_back(1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        cpu.push_back(process_cpu_ms() - c0);
     }
-    std::sort(t.begin(), t.end());
     Timing r;
-    r.median_ms = t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+    r.median_ms = median(t);
+    r.cpu_median_ms = median(cpu);
+    std::sort(t.begin(), t.end());
     r.p95_ms = t[std::min(t.size() - 1, static_cast<size_t>(std::ceil(0.95 * t.size())) - 1)];
     return r;
 }
@@ -104,6 +122,13 @@ int run_bench_inference(const CliParams& params) {
     }
 
     std::printf("TEMOS inference benchmark: text -> joints, median / p95 of %d runs\nbundle: %s\n", kRepeats, bundle.c_str());
+    if (FILE* f = std::fopen("/proc/loadavg", "r")) {  // other load makes every figure slower
+        double l1 = 0;
+        if (std::fscanf(f, "%lf", &l1) == 1)
+            std::printf("load average %.2f on %u cores%s\n", l1, std::thread::hardware_concurrency(),
+                        l1 > 0.5 ? " (the machine is busy: absolute figures are pessimistic, ratios less so)" : "");
+        std::fclose(f);
+    }
     const double peak1 = measure_sgemm_gflops(1), peak2 = measure_sgemm_gflops(2);
     const double bpeak1 = measure_bf16_gemm_gflops(1), bpeak2 = measure_bf16_gemm_gflops(2);
     std::printf("measured GEMM peak (torch::mm 2048^3): fp32 %.1f GFLOP/s (1 thread), %.1f (2 threads); "
@@ -118,8 +143,38 @@ int run_bench_inference(const CliParams& params) {
     std::vector<Motion> ref_motions;
     int tokens_a = 0;
 
-    for (const Variant& v : variants) {
-        for (int threads : {1, 2}) {
+    // PyTorch eager on the same bundle (run between the C++ runs of the same thread count, so both
+    // see similar machine load).
+    std::map<int, nlohmann::json> py;
+    std::string py_note;
+    const std::string root = source_tree_root();
+    const std::string script = root.empty() ? "" : root + "/tools/temos_reference.py";
+    int status = 0;
+    if (script.empty() || !fs::is_regular_file(script))
+        py_note = "tools/temos_reference.py not found next to the executable's source tree";
+    else if (capture("/usr/bin/python3 -c 'import torch' 2>&1", &status), status != 0)
+        py_note = "/usr/bin/python3 with torch (python3-torch) is not installed";
+    auto run_python = [&](int threads) {
+        if (!py_note.empty()) return;
+        std::printf("running PyTorch eager (%d thread%s)...\n", threads, threads > 1 ? "s" : "");
+        std::fflush(stdout);
+        const std::string out = capture("/usr/bin/python3 " + script + " bench --bundle '" + bundle + "' --threads " +
+                                            std::to_string(threads) + " --repeats " + std::to_string(kRepeats),
+                                        &status);
+        try {
+            if (status != 0) throw std::runtime_error("exit status " + std::to_string(status));
+            const size_t line = out.rfind("\n{");
+            py[threads] = nlohmann::json::parse(out.substr(line == std::string::npos ? out.find('{') : line + 1));
+        } catch (const std::exception& e) {
+            py_note = std::string("the PyTorch run failed (") + e.what() + "): " + out.substr(0, 300);
+            py.clear();
+        }
+    };
+
+    for (int threads : {1, 2}) {
+        for (const Variant& v : variants) {
+            std::printf("running C++ %s (%d thread%s)...\n", v.name, threads, threads > 1 ? "s" : "");
+            std::fflush(stdout);
             TemosParams tp = temos_default_params();
             tp.threads = threads;
             tp.bf16_text_encoder = v.bf16_text;
@@ -168,57 +223,35 @@ int run_bench_inference(const CliParams& params) {
                 }
                 accuracy[v.name] = {df, dj};
             }
+            if (std::string(v.name) == "fp32") run_python(threads);
         }
     }
 
-    // PyTorch eager on the same bundle.
-    std::map<int, nlohmann::json> py;
-    std::string py_note;
-    const std::string root = source_tree_root();
-    const std::string script = root.empty() ? "" : root + "/tools/temos_reference.py";
-    int status = 0;
-    if (script.empty() || !fs::is_regular_file(script)) {
-        py_note = "tools/temos_reference.py not found next to the executable's source tree";
-    } else if (capture("/usr/bin/python3 -c 'import torch' 2>&1", &status), status != 0) {
-        py_note = "/usr/bin/python3 with torch (python3-torch) is not installed";
-    } else {
-        for (int threads : {1, 2}) {
-            std::printf("running PyTorch eager (%d thread%s)...\n", threads, threads > 1 ? "s" : "");
-            std::fflush(stdout);
-            const std::string out = capture("/usr/bin/python3 " + script + " bench --bundle '" + bundle + "' --threads " +
-                                                std::to_string(threads) + " --repeats " + std::to_string(kRepeats),
-                                            &status);
-            try {
-                if (status != 0) throw std::runtime_error("exit status " + std::to_string(status));
-                py[threads] = nlohmann::json::parse(out.substr(out.rfind('{')));
-            } catch (const std::exception& e) {
-                py_note = std::string("the PyTorch run failed (") + e.what() + "): " + out.substr(0, 300);
-                py.clear();
-                break;
-            }
-        }
-    }
-
-    std::printf("\n%-8s %-13s %-7s %19s %19s %8s %9s %7s\n", "variant", "case", "threads", "C++ median/p95 ms",
-                "PyTorch median/p95", "speed-up", "GFLOP/s", "% peak");
+    std::printf("\nspeed-up = PyTorch eager / C++ on wall-clock medians; cpu x = the same on process CPU time "
+                "(less disturbed by other load); %% peak is of the measured fp32 GEMM peak\n");
+    std::printf("%-9s %-12s %3s %19s %19s %8s %7s %8s %7s\n", "variant", "case", "thr", "C++ median/p95 ms",
+                "PyTorch median/p95", "speed-up", "cpu x", "GFLOP/s", "% peak");
     for (const Variant& v : variants) {
         for (int threads : {1, 2}) {
             for (const Case& c : kCases) {
                 const Timing& t = cpp[v.name][threads][c.name];
-                const double flops = c.interpolation ? 2 * temos_text_flops(tokens_a) + temos_decoder_flops(c.samples, c.frames)
-                                                     : temos_text_flops(tokens_a) + temos_decoder_flops(c.samples, c.frames);
+                const double flops = (c.interpolation ? 2 : 1) * temos_text_flops(tokens_a) +
+                                     temos_decoder_flops(c.samples, c.frames);
                 const double gflops = flops / (t.median_ms * 1e-3) / 1e9;
                 const double peak = threads == 1 ? peak1 : peak2;
-                char pybuf[32] = "-", ratio[16] = "-";
+                char pybuf[32] = "-", ratio[16] = "-", cpu_ratio[16] = "-";
                 if (py.count(threads)) {
-                    const double pm = py[threads][c.name]["median_ms"], pp = py[threads][c.name]["p95_ms"];
+                    const auto& pc = py[threads][c.name];
+                    const double pm = pc["median_ms"], pp = pc["p95_ms"];
                     std::snprintf(pybuf, sizeof pybuf, "%8.1f / %-8.1f", pm, pp);
                     std::snprintf(ratio, sizeof ratio, "%.2fx", pm / t.median_ms);
+                    if (pc.contains("cpu_median_ms"))
+                        std::snprintf(cpu_ratio, sizeof cpu_ratio, "%.2fx", pc["cpu_median_ms"].get<double>() / t.cpu_median_ms);
                 }
                 char cbuf[32];
                 std::snprintf(cbuf, sizeof cbuf, "%8.1f / %-8.1f", t.median_ms, t.p95_ms);
-                std::printf("%-8s %-13s %-7d %19s %19s %8s %9.1f %6.0f%%\n", v.name, c.name.c_str(), threads, cbuf, pybuf,
-                            ratio, gflops, 100 * gflops / peak);
+                std::printf("%-9s %-12s %3d %19s %19s %8s %7s %8.1f %6.0f%%\n", v.name, c.name.c_str(), threads, cbuf, pybuf,
+                            ratio, cpu_ratio, gflops, 100 * gflops / peak);
             }
         }
     }

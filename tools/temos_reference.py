@@ -523,7 +523,14 @@ def bundle_model(bundle):
     return model, mean, std
 
 
-def stats_ms(times):
+def stats_ms(times, cpu_times=None):
+    out = _stats(times)
+    if cpu_times:
+        out["cpu_median_ms"] = _stats(cpu_times)["median_ms"]
+    return out
+
+
+def _stats(times):
     times = sorted(times)
     med = times[len(times) // 2] if len(times) % 2 else 0.5 * (times[len(times) // 2 - 1] + times[len(times) // 2])
     p95 = times[min(len(times) - 1, int(math.ceil(0.95 * len(times))) - 1)]
@@ -568,12 +575,13 @@ def bench(args):
     for name, fn in cases.items():
         for _ in range(2):
             fn()
-        times = []
+        times, cpu = [], []
         for _ in range(args.repeats):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             fn()
             times.append(time.perf_counter() - t)
-        result[name] = stats_ms(times)
+            cpu.append(time.process_time() - c)
+        result[name] = stats_ms(times, cpu)
     print(json.dumps(result))
 
 

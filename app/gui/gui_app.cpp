@@ -122,6 +122,7 @@ struct ReferencePoint {
 struct BenchFigures {
     std::vector<double> idle_ms, busy_ms;
     std::vector<double> viewport_ms;  // the 3D pass alone (bench mode finishes the GPU around it)
+    std::vector<double> reuse_ms;     // whole frames that reused the viewport picture (UI only)
     std::vector<double> enter_to_frame_ms;
     double sweep_seconds = 0;
     int sweep_updates = 0;
@@ -250,6 +251,7 @@ struct GuiApp::Impl {
     // What the viewport texture shows; the 3D pass is skipped when nothing in it changed (the
     // motion advances at 12.5 fps, the window redraws at 60: most frames reuse the texture).
     std::vector<float> drawn_signature;
+    bool drew_3d = false;  // this frame ran the 3D pass
 
     // Scene cache: prepared motions by sample id.
     std::map<int, SceneMotion> prepared;
@@ -1227,6 +1229,7 @@ struct GuiApp::Impl {
             return;
         }
         drawn_signature = signature;
+        drew_3d = true;
         Scene scene = build_scene();
         viewport_target.bind(w, h);
         const double r0 = bench ? (glFinish(), now_seconds()) : 0.0;
@@ -1826,7 +1829,8 @@ struct GuiApp::Impl {
         };
         line("frame time, idle:", figures.idle_ms);
         line("frame time, while generating:", figures.busy_ms);
-        line("  of which the 3D viewport:", figures.viewport_ms);
+        line("  3D pass (when the picture changed):", figures.viewport_ms);
+        line("  frames reusing the 3D picture:", figures.reuse_ms);
         if (!figures.enter_to_frame_ms.empty())
             std::printf("  %-34s median %6.1f ms  max %6.1f ms  (%zu generations)\n", "Enter to first frame:",
                         percentile(figures.enter_to_frame_ms, 0.5), percentile(figures.enter_to_frame_ms, 1.0),
@@ -1842,6 +1846,7 @@ struct GuiApp::Impl {
     // ----------------------------------------------------------------------------------------
     void frame() {
         const double t0 = now_seconds();
+        drew_3d = false;
         const double dt = std::min(t0 - last_frame_time, 0.25);  // a stall must not jump the clock far
         last_frame_time = t0;
         apply_completions();
@@ -1875,6 +1880,7 @@ struct GuiApp::Impl {
         if (bench && !samples.empty()) {
             if (st.busy && st.lane == "generate") figures.busy_ms.push_back((t1 - t0) * 1000.0);
             else if (!st.busy && !awaiting_first_frame) figures.idle_ms.push_back((t1 - t0) * 1000.0);
+            if (!drew_3d) figures.reuse_ms.push_back((t1 - t0) * 1000.0);
         }
         if (awaiting_first_frame) {
             awaiting_first_frame = false;

@@ -99,6 +99,15 @@ double median(std::vector<double> v) {
 
 std::string file_stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
+// temos-viz's own BVH export (motion/bvh_export.h): the 21 MMM joints under their display names
+// ("Pelvis", "Elbow.L", ...), heels included, so an exported file imports back one to one.
+JointMapping make_temos_viz() {
+    JointMapping m;
+    m.name = "temos-viz";
+    for (int j = 0; j < kNumJoints; ++j) m.sources[static_cast<size_t>(j)] = joint(joint_display_name(j));
+    return m;
+}
+
 }  // namespace
 
 const JointMapping& bandai_namco_mapping() {
@@ -112,7 +121,8 @@ const JointMapping& cmu_mapping() {
 }
 
 const std::vector<const JointMapping*>& mapping_presets() {
-    static const std::vector<const JointMapping*> presets = {&bandai_namco_mapping(), &cmu_mapping()};
+    static const JointMapping temos_viz = make_temos_viz();
+    static const std::vector<const JointMapping*> presets = {&bandai_namco_mapping(), &cmu_mapping(), &temos_viz};
     return presets;
 }
 
@@ -142,7 +152,7 @@ JointMapping parse_joint_mapping_json(const std::string& text, const std::string
     nlohmann::json doc;
     try {
         doc = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for "1e999"
         throw_input_error(name, 0, std::string("not valid JSON: ") + e.what());
     }
     if (!doc.is_object()) throw_input_error(name, 0, "a joint mapping must be a JSON object with a \"joints\" object");

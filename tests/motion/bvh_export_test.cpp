@@ -125,6 +125,27 @@ TEST(BvhExport, RoundTripOnBandaiClips) {
     EXPECT_LT(worst, 0.10);
 }
 
+// The whole import path: an exported BVH loads back with `--motion out.bvh` (the importer's
+// "temos-viz" joint-mapping preset). The importer rescales every body to the MMM leg length and
+// re-centres it, so the comparison is up to one uniform scale, in the export frame.
+TEST(BvhExport, ImportsBackThroughLoadMotionFile) {
+    const std::string dir = test::make_temp_dir("bvh_import");
+    const Motion walk = test::synthetic_walk(40, 12.5f, 1.5f);
+    export_bvh(dir + "/walk.bvh", {walk}, {});
+    const Motion back = load_motion_file(dir + "/walk.bvh");
+    ASSERT_EQ(back.frames(), walk.frames());
+    EXPECT_NEAR(back.fps, 12.5f, 1e-4f);
+    const Motion a = prepare_motions_for_export({walk}, 0)[0];
+    Motion b = prepare_motions_for_export({back}, 0)[0];
+    auto leg = [](const Motion& m) { return glm::length(m.at(0, kLK) - m.at(0, kLH)) + glm::length(m.at(0, kLA) - m.at(0, kLK)); };
+    const float scale = leg(a) / leg(b);
+    for (glm::vec3& p : b.joints) p *= scale;
+    const FkError e = compare_positions(a.joints, b.joints);
+    std::printf("export -> BVH -> load_motion_file: mean %.4f cm, max %.4f cm (importer scale undone: x%.4f)\n", 100 * e.mean,
+                100 * e.max, scale);
+    EXPECT_LT(e.max, 1e-3);  // the synthetic body is rigid; resampling and placement are exact
+}
+
 TEST(BvhExport, BadInputWritesNothing) {
     const std::string dir = test::make_temp_dir("bvh_bad");
     Motion nan = test::synthetic_walk(10);

@@ -2,8 +2,9 @@
 //
 // Used by the importer (motion/import.cpp) and the retargeter (motion/retarget.h), which maps the
 // world positions computed here onto the MMM 21 joints. The reader accepts any hierarchy (ROOT /
-// JOINT / End Site, any nesting), 1..6 channels per joint in any order (Xposition .. Zrotation),
-// `Frames:` and `Frame Time:`; units are left as the file has them.
+// JOINT / End Site, any nesting, several ROOTs), 0..6 distinct channels per joint in any order
+// (Xposition .. Zrotation; typically 6 on the root and 3 or 6 elsewhere), `Frames:` and
+// `Frame Time:`; units are left as the file has them.
 //
 // Conventions (what BVH means, and what Blender, MotionBuilder and the CMU conversion assume):
 // - a joint's local transform is T(translation) * R, where R is the product of the rotation channels

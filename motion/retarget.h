@@ -16,7 +16,8 @@
 //   245 (thigh) + 246 (shank) of the MMM reference model (mmm-reference-model.xml, LKsegment and
 //   LAsegment). Bone lengths are pose-invariant, so the factor does not depend on what the clip
 //   does, and the file's units (cm for Bandai Namco, the CMU conversion's ~5.6 cm units) cancel
-//   out. A standing body then has its root about 530..560 units above the floor, like the KIT data;
+//   out. The root then moves about 520..530 units above the floor (median over a Bandai walk 525, a
+//   CMU dance 522), in line with the KIT data (feature mean 543);
 // - rate: 12.5 fps by linear resampling (motion/resample.h);
 // - placement: by default the first frame's root is moved above the origin (x = z = 0); heights
 //   are kept (the floor stays where the capture had it).

@@ -196,6 +196,29 @@ TEST(ReadersFuzz, NpyReaderOnlyThrowsInputError) {
     });
 }
 
+// The JSON joint-mapping parser (user-written files): only InputError, naming the file.
+TEST(ReadersFuzz, JointMappingParserOnlyThrowsInputError) {
+    const std::string seed =
+        R"({"base": "bandai-namco", "joints": {"root": "Hips", "BT": {"lerp": ["Chest", "Neck", 0.5]},)"
+        R"( "LMrot": {"mrot": ["Foot_L", "Toes_L"]}, "RF": "Toes_R"}})";
+    std::mt19937 rng(2024u);
+    int parsed = 0, rejected = 0;
+    for (int i = 0; i < 20000; ++i) {
+        try {
+            parse_joint_mapping_json(mutate_text(seed, rng), "fuzz.json");
+            ++parsed;
+        } catch (const InputError& e) {
+            ++rejected;
+            ASSERT_EQ(std::string(e.what()).rfind("fuzz.json: ", 0), 0u) << e.what();
+        } catch (const std::exception& e) {
+            FAIL() << "case " << i << ": not an InputError: " << e.what();
+        }
+    }
+    std::printf("JSON mapping: 20000 cases (%d parsed, %d rejected)\n", parsed, rejected);
+    EXPECT_GT(parsed, 0);
+    EXPECT_GT(rejected, 0);
+}
+
 // The whole importer on mutated NPY files written to disk (dispatch, decimation, features inverse).
 TEST(ReadersFuzz, NpyImportOnlyThrowsInputError) {
     NpyArray joints;

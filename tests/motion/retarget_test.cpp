@@ -271,6 +271,7 @@ TEST(Retarget, JsonMappingErrorsNameTheField) {
     const Case cases[] = {
         {"[1, 2]", "map.json: a joint mapping must be a JSON object"},
         {"{\"joints\": {\"root\": \"Hips\"", "map.json: not valid JSON"},
+        {R"({"base": "cmu", "joints": {"BT": {"lerp": ["Chest2", "Neck", 1e999]}}})", "map.json: not valid JSON"},
         {R"({"base": "bandai-namco", "joints": {"XY": "Hips"}})", "map.json: joints.XY: unknown MMM joint code"},
         {R"({"base": "bandai-namco", "joints": {"LK": 3}})", "map.json: joints.LK: expected a BVH joint name"},
         {R"({"base": "bandai-namco", "joints": {"BT": {"lerp": ["Chest", "Neck"]}}})", "map.json: joints.BT.lerp"},

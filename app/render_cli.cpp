@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <thread>
 #include <cmath>
 #include <cstdio>
@@ -27,9 +28,17 @@
 namespace tv {
 namespace {
 
-// Images above this many pixels are refused up front: with supersampling off, the read-back
-// buffers alone take ~8 bytes per pixel, so 8192 x 8192 (67 M pixels) is about 0.5 GB.
-constexpr long long kMaxPixels = 8192LL * 8192LL;
+// Memory one image needs: the FBO (colour + depth, 8 bytes per supersampled pixel), the RGBA
+// read-back and its RGB copy (7 more), then the downsampled image and its PNG (~6 per pixel).
+double image_bytes(int width, int height) {
+    const double k = default_supersample(width, height);
+    return static_cast<double>(width) * height * (k * k * 15.0 + 6.0);
+}
+
+double physical_memory_bytes() {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && page > 0 ? static_cast<double>(pages) * page : 0.0;
+}
 
 bool ffmpeg_available() {
     return std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
@@ -93,6 +102,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// 'text' for sh, with embedded single quotes escaped.
+std::string shell_quote(const std::string& text) {
+    std::string out = "'";
+    for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
 void write_video(HeadlessRenderer& renderer, Scene& scene, const Camera& camera, const CliParams& params,
                  const SceneMotion& ref, int supersample) {
     // ffmpeg writes a temporary file next to the target, renamed only after it exited cleanly.
@@ -102,8 +118,8 @@ void write_video(HeadlessRenderer& renderer, Scene& scene, const Camera& camera,
     // yuv420p needs even sizes: pad by one pixel when odd.
     std::snprintf(command, sizeof(command),
                   "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s %dx%d -framerate %.6g -i - "
-                  "-vf pad=ceil(iw/2)*2:ceil(ih/2)*2 -c:v libx264 -pix_fmt yuv420p -movflags +faststart '%s'",
-                  params.width, params.height, static_cast<double>(ref.fps), temp.c_str());
+                  "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p -movflags +faststart %s",
+                  params.width, params.height, static_cast<double>(ref.fps), shell_quote(temp).c_str());
     FILE* pipe = ::popen(command, "w");
     if (!pipe) throw std::runtime_error("--video: could not start ffmpeg");
     bool ok = true;
@@ -126,8 +142,12 @@ void write_video(HeadlessRenderer& renderer, Scene& scene, const Camera& camera,
 }  // namespace
 
 void check_render_request(const CliParams& params) {
-    if (static_cast<long long>(params.width) * params.height > kMaxPixels)
-        throw InputError("--size: " + std::to_string(params.width) + "x" + std::to_string(params.height) + " is too large");
+    // cli.cpp bounds each side (16..8192); refuse sizes this machine cannot hold before any work.
+    const double need = image_bytes(params.width, params.height), have = physical_memory_bytes();
+    if (have > 0.0 && need > 0.5 * have)
+        throw InputError("--size: " + std::to_string(params.width) + "x" + std::to_string(params.height) + " needs about " +
+                         std::to_string(static_cast<long long>(need / 1048576.0)) + " MB, more than half of this machine's " +
+                         std::to_string(static_cast<long long>(have / 1048576.0)) + " MB");
     parse_camera_spec(params.camera);
     parse_scene_layout(params.layout);
     if (params.sequence > 0 && params.render_path.empty())
@@ -235,9 +255,21 @@ Scene bench_scene(int skeletons) {
     return scene;
 }
 
-// Frames per second of the window's path (draw into a bound framebuffer, wait for the GPU).
-double measure_fps(HeadlessRenderer& renderer, Scene& scene, const Camera& camera, int width, int height,
-                   bool read_back, int supersample) {
+double process_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+struct FpsResult {
+    double fps = 0.0;           // wall clock
+    double cpu_ms = 0.0;        // process CPU time per frame, all llvmpipe threads together
+};
+
+// Frames per second of the window's path (draw into a bound framebuffer, wait for the GPU), and
+// the CPU time per frame, which does not depend on what else the machine is running.
+FpsResult measure_fps(HeadlessRenderer& renderer, Scene& scene, const Camera& camera, int width, int height,
+                      bool read_back, int supersample) {
     const double duration = scene_duration(scene);
     auto frame = [&](int i) {
         scene.time = std::fmod(i / 12.5, duration);
@@ -246,9 +278,13 @@ double measure_fps(HeadlessRenderer& renderer, Scene& scene, const Camera& camer
     };
     for (int i = 0; i < 5; ++i) frame(i);  // warm-up: shader JIT, buffer growth
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = process_cpu_seconds();
     int n = 0;
     while (n < 30 || (seconds_since(t0) < 2.0 && n < 2000)) frame(n++);
-    return n / seconds_since(t0);
+    FpsResult r;
+    r.fps = n / seconds_since(t0);
+    r.cpu_ms = 1000.0 * (process_cpu_seconds() - cpu0) / n;
+    return r;
 }
 
 std::string self_executable() {
@@ -265,10 +301,11 @@ int run_bench_render(const CliParams& params) {
     const Camera camera = parse_camera_spec(params.camera);
     for (int skeletons : {1, 5}) {
         Scene scene = bench_scene(skeletons);
-        const double fps = measure_fps(renderer, scene, camera, width, height, false, 1);
-        const double fps_png = measure_fps(renderer, scene, camera, width, height, true, default_supersample(width, height));
-        std::printf("  %d skeleton%s at %dx%d: %7.1f fps drawn (window path), %6.1f fps read back with %dx supersampling (snapshot path)\n",
-                    skeletons, skeletons > 1 ? "s" : " ", width, height, fps, fps_png, default_supersample(width, height));
+        const FpsResult drawn = measure_fps(renderer, scene, camera, width, height, false, 1);
+        const FpsResult read = measure_fps(renderer, scene, camera, width, height, true, default_supersample(width, height));
+        std::printf("  %d skeleton%s at %dx%d: %6.1f fps drawn (window path, %.1f CPU ms/frame); %5.1f fps read back with %dx supersampling (snapshot path, %.1f CPU ms/frame)\n",
+                    skeletons, skeletons > 1 ? "s" : " ", width, height, drawn.fps, drawn.cpu_ms, read.fps,
+                    default_supersample(width, height), read.cpu_ms);
     }
 
     // One snapshot process, start to PNG: the binary itself on a synthetic NPY motion.
@@ -278,8 +315,8 @@ int run_bench_render(const CliParams& params) {
     p.fps = kKitFps;  // [T,21,3] .npy files are read as the official 100-fps sampling output
     p.frames = 321;
     write_npy_file((dir / "walk.npy").string(), motion_to_npy(make_synthetic_walk(p)), NpyDtype::kFloat32);
-    const std::string command = "'" + self_executable() + "' --headless --motion '" + (dir / "walk.npy").string() +
-                                "' --render '" + (dir / "walk.png").string() + "' >/dev/null 2>&1";
+    const std::string command = shell_quote(self_executable()) + " --headless --motion " + shell_quote((dir / "walk.npy").string()) +
+                                " --render " + shell_quote((dir / "walk.png").string()) + " >/dev/null 2>&1";
     std::vector<double> times;
     for (int run = 0; run < 5; ++run) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -294,6 +331,17 @@ int run_bench_render(const CliParams& params) {
     std::sort(times.begin(), times.end());
     std::printf("  snapshot process (--headless --motion walk.npy --render walk.png, %dx%d): median %.3f s, min %.3f s over %zu runs\n",
                 width, height, times[times.size() / 2], times.front(), times.size());
+    // The process start alone (the same binary printing --help): what the snapshot cannot go below.
+    std::vector<double> start;
+    for (int run = 0; run < 3; ++run) {
+        const auto t0 = std::chrono::steady_clock::now();
+        std::system((shell_quote(self_executable()) + " --help >/dev/null 2>&1").c_str());
+        start.push_back(seconds_since(t0));
+    }
+    std::sort(start.begin(), start.end());
+    std::printf("  of which process start (--help, shared libraries incl. LibTorch): median %.3f s\n", start[1]);
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) > 0) std::printf("  machine load average: %.2f (wall-clock figures shrink under load; CPU ms/frame do not)\n", load[0]);
     std::printf("  goals: >= 60 fps with 5 skeletons, < 1 s per snapshot process\n");
     return 0;
 }

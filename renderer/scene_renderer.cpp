@@ -244,7 +244,7 @@ struct SceneRenderer::Impl {
         shadow_program = link_program("shadow");
         flat_program = link_program("flat");
 
-        const std::vector<MeshVertex> cylinder = make_cylinder(18), sphere = make_sphere(20, 12);
+        const std::vector<MeshVertex> cylinder = make_cylinder(14), sphere = make_sphere(16, 10);
         cylinder_count = static_cast<GLsizei>(cylinder.size());
         sphere_count = static_cast<GLsizei>(sphere.size());
         cylinder_vbo = upload(cylinder);
@@ -434,15 +434,6 @@ struct SceneRenderer::Impl {
         glClearDepth(1.0);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
-        // Background gradient.
-        glDisable(GL_DEPTH_TEST);
-        glUseProgram(background_program);
-        glUniform3fv(glGetUniformLocation(background_program, "u_background_top"), 1, glm::value_ptr(style.background_top));
-        glUniform3fv(glGetUniformLocation(background_program, "u_background_bottom"), 1, glm::value_ptr(style.background_bottom));
-        glUniform1f(glGetUniformLocation(background_program, "u_viewport_height"), static_cast<float>(height));
-        glBindVertexArray(empty_vao);
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-
         // Ground: a square around the scene, large enough to fade out before its edge.
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LEQUAL);
@@ -471,6 +462,16 @@ struct SceneRenderer::Impl {
         // Only visible from above: the floor must not hide a body seen from below it.
         const bool from_above = eye.y > floor_y;
         if (from_above) glDrawArrays(GL_TRIANGLES, 0, 6);
+
+        // Background gradient, after the ground and behind it (at the far plane, depth test on,
+        // no depth writes): llvmpipe's early depth test then shades only the sky pixels.
+        glDepthMask(GL_FALSE);
+        glUseProgram(background_program);
+        glUniform3fv(glGetUniformLocation(background_program, "u_background_top"), 1, glm::value_ptr(style.background_top));
+        glUniform3fv(glGetUniformLocation(background_program, "u_background_bottom"), 1, glm::value_ptr(style.background_bottom));
+        glUniform1f(glGetUniformLocation(background_program, "u_viewport_height"), static_cast<float>(height));
+        glBindVertexArray(empty_vao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
 
         // Decals on the floor: shadows, then trajectories; blended, no depth writes, pulled
         // towards the camera so they win against the floor they lie on.

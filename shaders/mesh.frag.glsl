@@ -20,9 +20,13 @@ void main() {
     vec3 ambient = mix(vec3(0.30, 0.29, 0.28), vec3(0.46, 0.47, 0.50), hemi);
     float key = max(dot(n, key_dir), 0.0);
     float fill = max(dot(n, fill_dir), 0.0);
-    float rim = pow(1.0 - max(dot(n, to_eye), 0.0), 3.0);
+    // Powers by multiplication: pow() is exp2(log2()) per fragment in llvmpipe.
+    float facing = 1.0 - max(dot(n, to_eye), 0.0);
+    float rim = facing * facing * facing;
     vec3 h = normalize(key_dir + to_eye);
-    float spec = pow(max(dot(n, h), 0.0), 40.0);
+    float s1 = max(dot(n, h), 0.0);
+    float s2 = s1 * s1, s4 = s2 * s2, s8 = s4 * s4, s16 = s8 * s8, s32 = s16 * s16;
+    float spec = s32 * s8;  // exponent 40
 
     vec3 lit = v_color * (ambient + 0.62 * key * vec3(1.0, 0.98, 0.95) + 0.22 * fill * vec3(0.92, 0.95, 1.0))
              + 0.10 * rim * vec3(1.0) + 0.14 * spec * vec3(1.0);

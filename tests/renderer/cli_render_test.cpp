@@ -99,6 +99,20 @@ TEST(CliRender, VideoNeedsFfmpeg) {
         EXPECT_EQ(rc, 2) << out;
         EXPECT_NE(out.find("ffmpeg is not installed"), std::string::npos) << out;
         EXPECT_FALSE(fs::exists(dir + "/out.mp4"));
+        // ffmpeg is not installed here, so the pipe is checked with a stand-in on PATH that
+        // stores what it receives: exactly 6 frames of 160x90 RGB, then renamed to the target.
+        const std::string bin = dir + "/bin";
+        fs::create_directories(bin);
+        write_file_atomically(bin + "/ffmpeg", "#!/bin/sh\nfor a; do last=$a; done\ncat > \"$last\"\n");
+        fs::permissions(bin + "/ffmpeg", fs::perms::owner_all);
+        const int rc2 = test::run_command("PATH='" + bin + "':$PATH " + binary() + " --headless --motion " + npy + " --video " +
+                                          dir + "/out.mp4 --size 160x90", &out);
+        ASSERT_EQ(rc2, 0) << out;
+        EXPECT_EQ(fs::file_size(dir + "/out.mp4"), 6u * 160 * 90 * 3);
+        for (const auto& e : fs::directory_iterator(dir)) {
+            const std::string name = e.path().filename().string();
+            EXPECT_TRUE(name == "walk.npy" || name == "out.mp4" || name == "bin") << "left behind: " << name;
+        }
     } else {
         ASSERT_EQ(rc, 0) << out;
         EXPECT_GT(fs::file_size(dir + "/out.mp4"), 1000u);

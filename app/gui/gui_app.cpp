@@ -1022,8 +1022,9 @@ struct GuiApp::Impl {
         row_label("Duration");
         float dur = static_cast<float>(duration_seconds);
         ImGui::SetNextItemWidth(-92);
-        if (ImGui::SliderFloat("##dur", &dur, 0.8f, 20.0f, "%.1f s", ImGuiSliderFlags_AlwaysClamp))
-            duration_seconds = std::round(dur * kTemosFps) / kTemosFps;  // whole 12.5-fps frames
+        if (ImGui::SliderFloat("##dur", &dur, 0.8f, 20.0f, "%.1f s"))
+            duration_seconds = std::clamp(std::round(dur * kTemosFps), 1.0f, static_cast<float>(kTemosMaxFrames)) / kTemosFps;  // whole 12.5-fps frames
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ctrl+click to type a value (up to %d frames)", kTemosMaxFrames);
         ImGui::SameLine();
         const int frames = frames_for_duration();
         ImGui::TextDisabled("%d frames", frames);
@@ -1271,11 +1272,18 @@ struct GuiApp::Impl {
         ImDrawList* dl = ImGui::GetWindowDrawList();
         const ImU32 ink = IM_COL32(40, 42, 48, 255);
         if (samples.empty()) {
-            const char* hint = model_ready ? "Type a sentence on the left and press Enter" : "Loading the model...";
+            const char* hint = model_ready                  ? "Type a sentence on the left and press Enter"
+                               : worker.latest("model") != 0 && worker.status().lane == "model" ? "Loading the model..."
+                                                                  : "No model loaded: File > Load model... (or drop a BVH/NPY file here)";
             const ImVec2 ts = ImGui::CalcTextSize(hint);
             dl->AddText(ImVec2(origin.x + (size.x - ts.x) * 0.5f, origin.y + size.y * 0.42f), ink, hint);
         } else if (!last_generated_text.empty()) {
             dl->AddText(ImVec2(origin.x + 10, origin.y + 8), ink, ("\"" + last_generated_text + "\"").c_str());
+        }
+        if (ImGui::IsItemHovered() && !samples.empty()) {
+            const char* help = "drag: orbit   right drag: pan   wheel: zoom   double click: frame all";
+            const ImVec2 ts = ImGui::CalcTextSize(help);
+            dl->AddText(ImVec2(origin.x + size.x - ts.x - 10, origin.y + size.y - ts.y - 8), IM_COL32(90, 92, 100, 255), help);
         }
         const WorkerStatus st = worker.status();
         if (st.busy && st.lane != "tokens") {

@@ -219,6 +219,37 @@ TEST(Retarget, CmuClipsAreScaledAndOriented) {
     }
 }
 
+// Imported Bandai motions are distributed like the KIT training data: pooled over all 174 clips
+// of dataset 1, the mean of each feature normalised with the official kit-mmm-xyz statistics is
+// within a fraction of a std of 0 for most dimensions. (The exceptions are the hips' sideways
+// offsets: the Bandai pelvis is narrower, ~80 vs 104 units, and the official std is only 5.1.)
+TEST(Retarget, PooledBandaiFeaturesMatchTheOfficialStatistics) {
+    const std::string dir = test::bandai_data_dir(1);
+    TV_REQUIRE_DATA(dir, "Bandai Namco dataset 1");
+    std::vector<double> sum(kNumFeatures, 0.0);
+    long long frames = 0;
+    for (const std::string& path : test::list_files(dir, ".bvh")) {
+        Features f = motion_to_features(retarget_bvh(read_bvh(path), bandai_namco_mapping()));
+        normalise_features(f);
+        for (int t = 0; t < f.frames; ++t)
+            for (int d = 0; d < kNumFeatures; ++d) sum[d] += f.at(t, d);
+        frames += f.frames;
+    }
+    int within_one = 0;
+    double worst = 0.0;
+    for (int d = 0; d < kNumFeatures; ++d) {
+        const double z = sum[d] / static_cast<double>(frames);
+        if (std::fabs(z) <= 1.0) ++within_one;
+        worst = std::max(worst, std::fabs(z));
+    }
+    const double root_z = sum[kFeatRootHeight] / static_cast<double>(frames);
+    std::printf("%lld frames: %d of 64 feature means within 1 official std, worst %.2f; root height %.2f std\n", frames,
+                within_one, worst, root_z);
+    EXPECT_GE(within_one, 58);
+    EXPECT_LT(worst, 3.0);
+    EXPECT_LT(std::fabs(root_z), 0.5);  // the scale: root height like KIT's (543 +- 102)
+}
+
 TEST(Retarget, KeepsSourceRateWhenAsked) {
     const std::string path = cmu_clip("131_02.bvh");
     TV_REQUIRE_DATA(path, "CMU fixture");

@@ -103,6 +103,7 @@ CliParams parse_cli(const std::vector<std::string>& args) {
         }
         else if (arg == "--spherical") p.spherical = true;
         else if (arg == "--interpolate-mean") p.interpolate_mean = true;
+        else if (arg == "--bf16") p.bf16 = true;
         else if (arg == "--info") p.info = true;
         else if (arg == "--export") p.export_path = cur.value(arg);
         else if (arg == "--features") p.export_features = true;
@@ -171,6 +172,7 @@ Generation:
   --steps K               interpolation steps (default 5)
   --spherical             spherical instead of linear interpolation
   --interpolate-mean      interpolate mu instead of samples with a shared eps
+  --bf16                  text encoder weights as bfloat16: ~2x faster, latents within ~1e-3
 
 Outputs:
   --info                  frames, fps, duration, joints, bounding box, foot skating

@@ -40,6 +40,7 @@ struct CliParams {
     int steps = 5;
     bool spherical = false;
     bool interpolate_mean = false;  // interpolate mu instead of shared-eps samples
+    bool bf16 = false;              // --bf16: DistilBERT weights as bfloat16 (faster, not bit-exact)
 
     // Outputs.
     bool info = false;

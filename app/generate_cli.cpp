@@ -70,6 +70,7 @@ std::vector<Motion> generate_motions(const CliParams& params) {
 
     TemosParams tp = temos_default_params();
     tp.threads = 0;  // the CLI has the machine to itself: torch's default (all cores)
+    tp.bf16_text_encoder = params.bf16;
     auto model = Temos::load(dir, tp);
     if (params.verbose) std::fprintf(stderr, "model: %s (loaded in %.2f s)\n", model->summary().c_str(), model->load_seconds());
 

@@ -24,6 +24,7 @@
 #include <cstdarg>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -65,6 +66,10 @@ namespace tv {
 // [SECTION] Helpers
 // ============================================================================================
 namespace {
+
+// Ctrl+C in the terminal (or a SIGTERM) closes the window the normal way, so settings are saved.
+volatile std::sig_atomic_t g_stop_requested = 0;
+void on_stop_signal(int) { g_stop_requested = 1; }
 
 double now_seconds() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -375,7 +380,10 @@ struct GuiApp::Impl {
 
         for (const std::string& f : params.motion_files) request_import(f);
         default_dir = default_model_dir();
-        std::string dir = !params.model_dir.empty() ? params.model_dir : settings.model_dir;
+        // --model wins; then the model last loaded in the window, while it still exists.
+        std::error_code ec;
+        const bool remembered = !settings.model_dir.empty() && fs::exists(settings.model_dir + "/config.json", ec);
+        std::string dir = !params.model_dir.empty() ? params.model_dir : remembered ? settings.model_dir : "";
         if (dir.empty()) dir = default_dir;
         if (dir.empty())
             set_error("no default model found: load a model bundle with File > Load model... (or start with --model DIR)");
@@ -1898,7 +1906,13 @@ struct GuiApp::Impl {
     }
 
     int run() {
+        std::signal(SIGINT, on_stop_signal);
+        std::signal(SIGTERM, on_stop_signal);
         while (!window->should_close()) {
+            if (g_stop_requested) {
+                window->request_close();
+                break;
+            }
             // An idle window sleeps until input (or 100 ms, to pick up worker results); playback,
             // a busy worker and scripts redraw continuously.
             const bool animate = scripted || timeline.playing() || !worker.idle() || awaiting_first_frame;

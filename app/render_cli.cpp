@@ -200,7 +200,9 @@ void render_motions(const std::vector<Motion>& motions, const CliParams& params)
         scene.time = params.time;
     }
 
+    const double t_scene = seconds_since(t0);
     HeadlessRenderer renderer;
+    const double t_context = seconds_since(t0);
     const int supersample = default_supersample(params.width, params.height);
     log_verbose(params, "GL renderer: " + renderer.renderer_string() + " (backend osmesa)");
     log_verbose(params, "camera " + params.camera + ", layout " + params.layout + ", " + std::to_string(params.width) +
@@ -223,7 +225,8 @@ void render_motions(const std::vector<Motion>& motions, const CliParams& params)
         write_video(renderer, scene, camera, params, ref, supersample);
         log_verbose(params, "wrote " + params.video_path);
     }
-    log_verbose(params, "render time " + std::to_string(seconds_since(t0)) + " s");
+    log_verbose(params, "timings: scene " + std::to_string(t_scene) + " s, GL context + shaders " +
+                            std::to_string(t_context - t_scene) + " s, images " + std::to_string(seconds_since(t0) - t_context) + " s");
 }
 
 }  // namespace tv

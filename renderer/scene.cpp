@@ -176,7 +176,7 @@ float scene_preferred_azimuth(const Scene& scene) {
     for (const SceneMotion& m : scene.motions) {
         if (!m.visible || m.frames() == 0) continue;
         const glm::vec3 hips = m.at(0, kRH) - m.at(0, kLH);
-        const glm::vec3 forward(-hips.z, 0.0f, hips.x);
+        const glm::vec3 forward(hips.z, 0.0f, -hips.x);
         if (glm::length(forward) < 1e-6f) break;
         return std::atan2(forward.x, forward.z) * kDeg + 35.0f;
     }

@@ -138,6 +138,21 @@ TEST(Camera, AutoAzimuthLooksAcrossTheDirectionOfTravel) {
     }
 }
 
+TEST(Camera, AutoAzimuthFacesABodyThatStaysInPlace) {
+    for (float heading_deg : {0.0f, 90.0f, 200.0f}) {
+        SyntheticWalkParams p;
+        p.speed = 0.0f;  // stepping on the spot
+        p.turn_rate = 0.0f;
+        p.heading = heading_deg * 3.14159265f / 180.0f;
+        Scene scene;
+        scene.motions.push_back(prepare_scene_motion(make_synthetic_walk(p)));
+        // Facing display azimuth -heading (mirror); the camera 35 degrees off the front.
+        const float expected = -heading_deg + 35.0f;
+        const float diff = std::fmod(scene_preferred_azimuth(scene) - expected + 720.0f + 180.0f, 360.0f) - 180.0f;
+        EXPECT_NEAR(diff, 0.0f, 1.0f) << "heading " << heading_deg;
+    }
+}
+
 TEST(Camera, MouseHelpers) {
     Camera c;  // kAuto
     camera_orbit(c, 10.0f, 0.0f);

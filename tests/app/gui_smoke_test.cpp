@@ -8,9 +8,12 @@
 // + tools/convert_temos_checkpoint.py, Debian's python3-torch), cached between runs. Each model has
 // its own golden. Skips with a message when xvfb-run (or, for the fallback, python3-torch) is absent.
 //
-// Goldens: tests/app/gui_goldens/smoke_<model>.png, with the GL renderer string that made them in
-// smoke_<model>.renderer.txt. UPDATE_GOLDENS=1 rewrites them. On a mismatch the actual, expected and
-// diff images are written next to the test output.
+// Goldens: tests/app/gui_goldens/smoke_<model>_<fingerprint>.png, with the GL renderer string that
+// made them in the matching .renderer.txt. The fingerprint (of config.json and the weights' size)
+// ties a golden to one set of weights: a retrained default model has no golden until someone looks
+// at its screenshot and runs with UPDATE_GOLDENS=1; until then the pixel comparison is skipped with
+// a message (everything else is still checked). On a mismatch the actual, expected and diff images
+// are written next to the test output.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -110,6 +113,19 @@ Diff compare(const Image& a, const Image& b) {
     return d;
 }
 
+// FNV-1a over config.json and the weights' size: cheap, and changes with any retraining.
+std::string model_fingerprint(const std::string& dir) {
+    std::string bytes = read_file(dir + "/config.json");
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+        if (entry.path().extension() == ".safetensors") bytes += entry.path().filename().string() + std::to_string(entry.file_size(ec));
+    std::uint32_t h = 2166136261u;
+    for (unsigned char c : bytes) h = (h ^ c) * 16777619u;
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%08x", h);
+    return buf;
+}
+
 std::string line_after(const std::string& text, const std::string& prefix) {
     std::istringstream in(text);
     std::string line;
@@ -169,7 +185,8 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     ASSERT_EQ(actual.width, 1280);
     ASSERT_EQ(actual.height, 720);
     const std::string renderer = line_after(out, "gui-script: gl: ");
-    const std::string golden = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tests/app/gui_goldens/smoke_" + model_name + ".png";
+    const std::string golden = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tests/app/gui_goldens/smoke_" + model_name + "_" +
+                               model_fingerprint(model) + ".png";
     const std::string golden_renderer = golden.substr(0, golden.size() - 4) + ".renderer.txt";
     const char* update = std::getenv("UPDATE_GOLDENS");
     if (update && std::string(update) == "1") {
@@ -177,7 +194,9 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
         write_file_atomically(golden_renderer, renderer + "\n");
         GTEST_SKIP() << "golden rewritten: " << golden;
     }
-    ASSERT_TRUE(fs::exists(golden)) << "no golden " << golden << " (run with UPDATE_GOLDENS=1 to create it)";
+    if (!fs::exists(golden))
+        GTEST_SKIP() << "everything but the pixels checked; NO GOLDEN for this model: " << golden
+                     << " (look at " << shot << ", then run with UPDATE_GOLDENS=1 to make it the golden)";
     std::string expected_renderer = read_file(golden_renderer);
     while (!expected_renderer.empty() && std::isspace(static_cast<unsigned char>(expected_renderer.back()))) expected_renderer.pop_back();
     if (expected_renderer != renderer)

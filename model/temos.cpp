@@ -31,7 +31,8 @@ int duration_frames(double value, bool in_frames, const std::string& what) {
         throw InputError(what + ": " + std::to_string(value) + " s is less than one 12.5-fps frame");
     if (frames > kTemosMaxFrames)
         throw InputError(what + ": " + std::to_string(static_cast<long long>(frames)) + " frames is more than the model's " +
-                         std::to_string(kTemosMaxFrames) + " (" + std::to_string(kTemosMaxFrames / kTemosFps) + " s)");
+                         std::to_string(kTemosMaxFrames) + " (" + std::to_string(static_cast<int>(kTemosMaxFrames / kTemosFps)) +
+                         " s at 12.5 fps)");
     return static_cast<int>(frames);
 }
 

@@ -169,23 +169,73 @@ glm::vec3 scene_current_root(const Scene& scene) {
 
 float scene_preferred_azimuth(const Scene& scene) {
     constexpr float kDeg = 180.0f / 3.14159265358979f;
-    float spread = 0.0f;
-    const glm::vec2 axis = travel_direction(scene, spread);
-    if (spread > 0.15f) return std::atan2(axis.x, axis.y) * kDeg + 60.0f;
-    // In place: face the first visible body. Forward = up x (right hip - left hip), display frame.
+    // Where the bodies face, on average over all frames: forward = up x (right hip - left hip)
+    // in the display frame.
+    glm::vec3 facing(0.0f);
     for (const SceneMotion& m : scene.motions) {
-        if (!m.visible || m.frames() == 0) continue;
-        const glm::vec3 hips = m.at(0, kRH) - m.at(0, kLH);
-        const glm::vec3 forward(hips.z, 0.0f, -hips.x);
-        if (glm::length(forward) < 1e-6f) break;
-        return std::atan2(forward.x, forward.z) * kDeg + 35.0f;
+        if (!m.visible) continue;
+        for (int f = 0; f < m.frames(); ++f) {
+            const glm::vec3 hips = m.at(f, kRH) - m.at(f, kLH);
+            const glm::vec3 forward(hips.z, 0.0f, -hips.x);
+            const float len = glm::length(forward);
+            if (len > 1e-6f) facing += forward / len;
+        }
     }
-    return 35.0f;
+    if (glm::length(facing) < 1e-3f) return 35.0f;
+    const float facing_az = std::atan2(facing.x, facing.z) * kDeg;
+    // Always a 3/4 view of the front: 35 degrees off it for motions in place, 60 degrees when the
+    // bodies travel (more than 0.5 m RMS around their mean), so the path spreads over the image.
+    float spread = 0.0f;
+    travel_direction(scene, spread);
+    return facing_az + (spread > 0.5f ? 60.0f : 35.0f);
+}
+
+glm::vec3 sequence_pose_offset(const Scene& scene, int index, int k) {
+    const int count = scene.options.sequence;
+    if (count < 2 || index < 0 || index >= static_cast<int>(scene.motions.size())) return glm::vec3(0.0f);
+    const SceneMotion& m = scene.motions[index];
+    if (m.frames() == 0) return glm::vec3(0.0f);
+    const std::vector<int> frames = sequence_frames(m.frames(), count);
+    float spacing = scene.options.sequence_spacing;
+    if (spacing < 0.0f) {
+        float moved = 0.0f;
+        for (size_t i = 1; i < frames.size(); ++i) {
+            glm::vec3 d = m.at(frames[i], kRoot) - m.at(frames[i - 1], kRoot);
+            d.y = 0.0f;
+            moved += glm::length(d);
+        }
+        spacing = moved / std::max<size_t>(1, frames.size() - 1) < 0.3f ? 0.55f : 0.0f;
+    }
+    if (spacing == 0.0f) return glm::vec3(0.0f);
+    // Towards the body's left (right hip -> left hip at the first frame): with the automatic 3/4
+    // front view that is left to right in the image, so time reads like text.
+    glm::vec3 left = m.at(0, kLH) - m.at(0, kRH);
+    left.y = 0.0f;
+    const float len = glm::length(left);
+    left = len > 1e-6f ? left / len : glm::vec3(1, 0, 0);
+    return left * (spacing * static_cast<float>(k));
 }
 
 CameraScene camera_scene(const Scene& scene) {
     CameraScene c;
     const std::vector<glm::vec3> offsets = layout_offsets(scene);
+    if (scene.options.sequence >= 2) {
+        // A sequence still frames exactly the poses it shows.
+        for (size_t i = 0; i < scene.motions.size(); ++i) {
+            const SceneMotion& m = scene.motions[i];
+            if (!m.visible || m.frames() == 0) continue;
+            const std::vector<int> frames = sequence_frames(m.frames(), scene.options.sequence);
+            for (size_t k = 0; k < frames.size(); ++k) {
+                const glm::vec3 o = offsets[i] + sequence_pose_offset(scene, static_cast<int>(i), static_cast<int>(k));
+                for (int j = 0; j < kNumJoints; ++j) c.points.push_back(m.at(frames[k], j) + o);
+            }
+        }
+        for (const glm::vec3& p : c.points) c.bounds.add(p);
+        c.current_root = scene_current_root(scene);
+        c.floor_y = scene_floor(scene);
+        c.preferred_azimuth_deg = scene_preferred_azimuth(scene);
+        return c;
+    }
     size_t total = 0;
     for (const SceneMotion& m : scene.motions)
         if (m.visible) total += m.frames();

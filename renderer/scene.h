@@ -85,6 +85,11 @@ struct SceneOptions {
     bool grid = true;          // ground plane with a grid at the floor height
     bool labels = true;        // SceneMotion::label above each body
     int sequence = 0;          // K >= 2: K evenly spaced poses of each motion, light -> full colour
+    // Sequence stills: metres between successive poses along the body's left-right axis, so a
+    // motion that stays in place (a kick, a bow) reads as a film strip instead of a pile of
+    // poses. < 0: automatic (0.55 m when the root moves less than 0.3 m between shown poses,
+    // else 0); 0: every pose where it is.
+    float sequence_spacing = -1.0f;
     float row_gap = 0.5f;      // metres between neighbouring paths in the row layout
     SceneStyle style;
 };
@@ -111,16 +116,19 @@ Bounds scene_bounds(const Scene& scene);
 float scene_floor(const Scene& scene);
 // Centroid of the visible roots at scene.time, offsets applied (what kFollow looks at).
 glm::vec3 scene_current_root(const Scene& scene);
-// The azimuth (degrees, camera.h convention) of the automatic 3/4 view: 60 degrees off the main
-// direction of travel of the visible roots (so the path spreads across the image), or, for a
-// motion that stays in place, 35 degrees off the direction the first visible body faces.
+// The azimuth (degrees, camera.h convention) of the automatic 3/4 view of the front: the average
+// facing direction of the visible bodies plus 35 degrees, or plus 60 degrees when they travel
+// (roots more than 0.5 m RMS from their mean), so a walk's path spreads across the image.
 float scene_preferred_azimuth(const Scene& scene);
 // Everything resolve_camera needs: the points to frame (every visible joint of every frame, offsets
-// applied; long motions subsampled to at most ~6000 points), their bounds, the current root, the
+// applied, long motions subsampled to at most ~6000 points; for a sequence still, the poses shown), their bounds, the current root, the
 // floor and the preferred azimuth.
 CameraScene camera_scene(const Scene& scene);
 // Longest visible duration in seconds.
 double scene_duration(const Scene& scene);
+// Sequence stills: where pose k of the K shown of motion `index` is moved (zero unless the spacing
+// applies, see SceneOptions::sequence_spacing); layout offsets not included.
+glm::vec3 sequence_pose_offset(const Scene& scene, int index, int k);
 // K frame indices evenly spaced over [0, frames-1], first and last included (K >= 2).
 std::vector<int> sequence_frames(int frames, int k);
 

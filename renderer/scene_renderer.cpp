@@ -360,7 +360,8 @@ struct SceneRenderer::Impl {
                 const std::vector<int> frames = sequence_frames(m.frames(), scene.options.sequence);
                 for (size_t k = 0; k < frames.size(); ++k) {
                     const float t = frames.size() > 1 ? static_cast<float>(k) / (frames.size() - 1) : 1.0f;
-                    add_pose(scene, m, frames[k], offsets[i], 0.22f + 0.78f * t);
+                    const glm::vec3 o = offsets[i] + sequence_pose_offset(scene, static_cast<int>(i), static_cast<int>(k));
+                    add_pose(scene, m, frames[k], o, 0.22f + 0.78f * t);
                 }
             } else {
                 add_pose(scene, m, m.frame_at(scene.time), offsets[i], 1.0f);
@@ -401,7 +402,8 @@ struct SceneRenderer::Impl {
                 const SceneMotion& m = scene.motions[i];
                 if (!m.visible || m.frames() == 0 || m.label.empty()) continue;
                 const int f = sequence ? m.frames() - 1 : m.frame_at(scene.time);
-                const glm::vec4 clip = view_projection * glm::vec4(m.at(f, kBUN) + offsets[i] + glm::vec3(0, 0.22f, 0), 1.0f);
+                const glm::vec3 shift = sequence ? sequence_pose_offset(scene, static_cast<int>(i), scene.options.sequence - 1) : glm::vec3(0.0f);
+                const glm::vec4 clip = view_projection * glm::vec4(m.at(f, kBUN) + offsets[i] + shift + glm::vec3(0, 0.22f, 0), 1.0f);
                 if (clip.w <= 0.0f) continue;
                 const float sx = (clip.x / clip.w * 0.5f + 0.5f) * width;
                 const float sy = (1.0f - (clip.y / clip.w * 0.5f + 0.5f)) * height;

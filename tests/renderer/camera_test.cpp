@@ -123,7 +123,7 @@ TEST(Camera, PresetsAndFollow) {
     EXPECT_NEAR(glm::length(orbit.target - cs.bounds.center()), 0.0f, 1e-5f);
 }
 
-TEST(Camera, AutoAzimuthLooksAcrossTheDirectionOfTravel) {
+TEST(Camera, AutoAzimuthSeesTheFrontOfAWalk) {
     for (float heading_deg : {0.0f, 90.0f, -45.0f}) {
         SyntheticWalkParams p;
         p.turn_rate = 0.0f;

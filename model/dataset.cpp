@@ -26,7 +26,7 @@ namespace tv {
 namespace {
 
 constexpr char kCacheMagic[] = "TVDSET1\n";  // 8 bytes
-constexpr int kCacheVersion = 1;
+constexpr int kCacheVersion = 2;  // 2: dtheta wrapped (training_features)
 
 std::vector<std::string> read_label_file(const std::string& path) {
     std::istringstream in(read_file(path));
@@ -107,12 +107,23 @@ std::vector<ClipSource> list_sources(const std::string& folder) {
     return out;
 }
 
-Features slice_features(const Features& f, int start, int count) {
-    Features out = make_features(count);
-    std::copy(f.values.begin() + static_cast<size_t>(start) * kNumFeatures,
-              f.values.begin() + static_cast<size_t>(start + count) * kNumFeatures, out.values.begin());
-    return out;
+// Forward features for training: motion_to_features with the heading change (dim 61) wrapped into
+// (-pi, pi]. The release leaves it unwrapped, so a heading crossing +-pi gives a +-2 pi spike; on
+// this data those spikes made dim 61's std 0.95 rad/frame while real turns are ~0.02, so after
+// normalisation the network could not see (or learn) heading changes and generated walks drifted
+// in circles. Wrapping changes no motion: the inverse only uses cos/sin of the cumulative sum.
+Features training_features(const Motion& m) {
+    Features f = motion_to_features(m);
+    constexpr double kPi = 3.14159265358979323846;
+    for (int t = 0; t < f.frames; ++t) {
+        double d = f.at(t, kFeatDTheta);
+        while (d > kPi) d -= 2 * kPi;
+        while (d <= -kPi) d += 2 * kPi;
+        f.at(t, kFeatDTheta) = static_cast<float>(d);
+    }
+    return f;
 }
+
 
 }  // namespace
 
@@ -216,8 +227,8 @@ MotionDataset build_dataset(const std::vector<std::string>& folders, const Datas
             try {
                 const ClipSource& s = sources[i];
                 Motion m = load_motion_file(s.bvh);
-                const Features f = motion_to_features(m);
-                const Features fm = motion_to_features(mirror_motion(m));
+                const Features f = training_features(m);
+                const Features fm = training_features(mirror_motion(m));
                 const int T = f.frames;
                 std::vector<DatasetClip> clips;
                 if (T >= options.min_frames) {
@@ -240,8 +251,8 @@ MotionDataset build_dataset(const std::vector<std::string>& folders, const Datas
                             Motion part = make_motion(end - start, m.fps);
                             std::copy(m.joints.begin() + static_cast<size_t>(start) * kNumJoints,
                                       m.joints.begin() + static_cast<size_t>(end) * kNumJoints, part.joints.begin());
-                            c.features = motion_to_features(part);
-                            c.mirrored = motion_to_features(mirror_motion(part));
+                            c.features = training_features(part);
+                            c.mirrored = training_features(mirror_motion(part));
                         } else {
                             c.features = f;
                             c.mirrored = fm;

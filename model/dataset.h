@@ -4,8 +4,9 @@
 // recogniser (model/train.h, model/recognizer.h), and their tests.
 //
 // Pipeline: Bandai-Namco-Research-Motiondataset-N/data/*.bvh (30 fps, cm) -> tv::load_motion_file
-// (retargeted onto the MMM 21 joints, TEMOS frame, 12.5 fps) -> TEMOS rifke features (unnormalised)
-// of the clip and of its left/right mirror (tv::mirror_motion) -> mean/std over the TRAIN split
+// (retargeted onto the MMM 21 joints, TEMOS frame, 12.5 fps) -> TEMOS rifke features (unnormalised,
+// with the heading change dim 61 wrapped into (-pi, pi], see dataset.cpp) of the clip and of its
+// left/right mirror (tv::mirror_motion) -> mean/std over the TRAIN split
 // (originals and mirrors pooled, since training sees both) -> one binary cache file, so that a
 // training run starts in seconds instead of re-reading 500 MB of BVH.
 //

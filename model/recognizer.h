@@ -22,7 +22,7 @@
 namespace tv {
 
 struct RecognizerOptions {
-    int epochs = 25;
+    int epochs = 15;
     int batch = 64;
     double lr = 1e-3;
     uint64_t seed = 7;

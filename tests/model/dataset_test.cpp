@@ -84,6 +84,11 @@ TEST(Dataset, BandaiOneBuildsAndCaches) {
         EXPECT_NE(std::find(known_contents().begin(), known_contents().end(), c.content), known_contents().end());
         EXPECT_NE(std::find(known_styles().begin(), known_styles().end(), c.style), known_styles().end());
         splits_of[c.content].insert(c.split);
+        // The heading change is wrapped into (-pi, pi] (no +-2 pi spikes of the release's unwrapped form).
+        for (int t = 0; t < c.features.frames; ++t) {
+            ASSERT_LE(std::abs(c.features.at(t, kFeatDTheta)), 3.1416f) << c.name << " frame " << t;
+            ASSERT_LE(std::abs(c.mirrored.at(t, kFeatDTheta)), 3.1416f) << c.name << " frame " << t;
+        }
         // The file name agrees with the JSON labels.
         EXPECT_EQ(c.name.rfind("dataset-1_" + c.content + "_" + c.style + "_", 0), 0u) << c.name;
     }
@@ -100,6 +105,7 @@ TEST(Dataset, BandaiOneBuildsAndCaches) {
         EXPECT_GT(ds.stats.std[d], 0.0f) << d;
     }
     EXPECT_NEAR(ds.stats.mean[1], 0.0, 1e-3);  // BP x'
+    EXPECT_LT(ds.stats.std[kFeatDTheta], 0.3f);  // real turning speeds, not 2 pi spikes
     EXPECT_GT(ds.stats.mean[0], 450);
     EXPECT_LT(ds.stats.mean[0], 620);
     // The mirror of a walk-left clip moves to the other side: its mean lateral velocity flips sign.

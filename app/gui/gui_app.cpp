@@ -389,6 +389,15 @@ struct GuiApp::Impl {
             set_error("no default model found: load a model bundle with File > Load model... (or start with --model DIR)");
         else
             request_model_load(dir);
+        // `temos-viz --text "..."` opens the window with that prompt generated; `--interpolate A B`
+        // fills the interpolation panel (each end a motion file when such a file exists).
+        if (!scripted && !params.interpolate.empty() && params.interpolate.size() == 2) {
+            std::error_code e2;
+            interp_a = {fs::is_regular_file(params.interpolate[0], e2), params.interpolate[0]};
+            interp_b = {fs::is_regular_file(params.interpolate[1], e2), params.interpolate[1]};
+            request_interp_alpha();
+        }
+        if (!scripted && !params.texts.empty() && !dir.empty()) request_generate();
         last_frame_time = now_seconds();
     }
 

@@ -12,7 +12,7 @@ namespace tv {
 
 struct PromptRequest {
     std::string text;
-    double duration_seconds = 4.0;
+    double duration_seconds = 5.0;  // the model layer's default (kTemosDefaultSeconds)
     int samples = 3;
     long long seed = 0;
     float fact = 1.0f;

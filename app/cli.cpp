@@ -180,7 +180,7 @@ Outputs:
                           .glb / .gltf (skinned armature), .bvh
   --features              with .npy: export the 64-d TEMOS features instead of joints
   --fps-out F             glTF/BVH frame rate (e.g. 24, 25, 30)
-  --exact                 glTF: per-joint translations too (reproduces positions exactly)
+  --exact                 glTF/BVH: per-joint translations too (reproduces positions exactly)
   --render FILE.png       a still image
   --frames DIR            every frame as a numbered PNG
   --video FILE.mp4        a video through ffmpeg (when installed)

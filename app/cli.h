@@ -47,7 +47,7 @@ struct CliParams {
     std::string export_path;  // .npy .glb .gltf .bvh
     bool export_features = false;
     double fps_out = 0.0;     // 0: the motion's own rate (glTF/BVH); NPY joints are always 100 fps
-    bool exact = false;       // glTF: per-joint translations too
+    bool exact = false;       // glTF/BVH: per-joint translations too
     std::string render_path;
     std::string frames_dir;
     std::string video_path;

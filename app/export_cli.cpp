@@ -7,7 +7,8 @@
 //         With --features: the 64 TEMOS "rifke" features, UNNORMALISED (the decoder's output after
 //         un-normalising; official knees+elbows heading), float32, 12.5 fps: [T,64] or [N,T,64].
 //   .glb / .gltf  skinned armature + animations (motion/gltf_export.h); --exact, --fps-out.
-//   .bvh  one motion per file (motion/bvh_export.h): N motions go to stem_0.bvh ... stem_{N-1}.bvh.
+//   .bvh  one motion per file (motion/bvh_export.h): N motions go to stem_0.bvh ... stem_{N-1}.bvh;
+//         --exact, --fps-out.
 // check_export_request runs before any motion is generated or loaded, so a bad extension, flag
 // combination or output path fails at once (exit 2) and nothing is written.
 #include <cmath>
@@ -105,7 +106,7 @@ void print_fk_summary(const std::string& path, size_t motions, const std::vector
     std::fprintf(stderr, "temos-viz: wrote %s: %zu motion%s; FK error of the solved rotations%s: mean %.3f cm, max %.3f cm%s\n",
                  path.c_str(), motions, motions == 1 ? "" : "s", exact ? " (exact mode)" : "", 100.0 * mean, 100.0 * max,
                  // Rotations on a fixed skeleton cannot follow bones whose length changes over time.
-                 !exact && max > 0.02 ? " (bone lengths vary over the motion; --exact reproduces the positions, glTF only)" : "");
+                 !exact && max > 0.02 ? " (bone lengths vary over the motion; --exact reproduces the positions)" : "");
 }
 
 }  // namespace
@@ -119,8 +120,8 @@ void check_export_request(const CliParams& params) {
         throw InputError("--export " + path + ": unknown extension '" + ext + "' (use .npy, .glb, .gltf or .bvh)");
     if (params.export_features && ext != ".npy")
         throw InputError("--features: only with an .npy export (got '" + ext + "')");
-    if (params.exact && ext != ".glb" && ext != ".gltf")
-        throw InputError("--exact: only with a .glb/.gltf export (BVH and NPY have no per-joint translations)");
+    if (params.exact && ext == ".npy")
+        throw InputError("--exact: only with a .glb/.gltf/.bvh export (NPY holds the positions themselves)");
     if (params.fps_out > 0 && ext == ".npy")
         throw InputError("--fps-out: not with .npy (joints are written at 100 fps like the official scripts, features at 12.5 fps)");
     check_output_path(path);
@@ -137,8 +138,8 @@ void export_motions(const std::vector<Motion>& motions, const CliParams& params)
         const GltfExportReport r = export_gltf(path, motions, GltfExportOptions{params.exact, params.fps_out});
         print_fk_summary(path, motions.size(), r.per_motion, params.exact);
     } else {
-        const BvhExportReport r = export_bvh(path, motions, BvhExportOptions{params.fps_out});
-        for (size_t i = 0; i < r.files.size(); ++i) print_fk_summary(r.files[i], 1, {r.per_motion[i]}, false);
+        const BvhExportReport r = export_bvh(path, motions, BvhExportOptions{params.fps_out, params.exact});
+        for (size_t i = 0; i < r.files.size(); ++i) print_fk_summary(r.files[i], 1, {r.per_motion[i]}, params.exact);
     }
 }
 

@@ -49,13 +49,13 @@ void append_offset(std::string& out, const std::string& indent, const glm::vec3&
     out += buf;
 }
 
-void append_joint(std::string& out, const RestSkeleton& rest, int joint, int depth) {
+void append_joint(std::string& out, const RestSkeleton& rest, int joint, int depth, bool exact) {
     const std::string indent(static_cast<size_t>(2 * depth), ' ');
     out += indent + (joint == kRoot ? "ROOT " : "JOINT ") + joint_display_name(joint) + "\n" + indent + "{\n";
     const std::string inner = indent + "  ";
     append_offset(out, inner, joint == kRoot ? glm::vec3(0.0f) : rest.offsets[joint]);
-    out += inner + (joint == kRoot ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-                                   : "CHANNELS 3 Zrotation Xrotation Yrotation\n");
+    out += inner + (joint == kRoot || exact ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                                            : "CHANNELS 3 Zrotation Xrotation Yrotation\n");
     if (joint_is_leaf(joint)) {
         // End Site half a bone further along the leaf's own bone direction.
         out += inner + "End Site\n" + inner + "{\n";
@@ -63,7 +63,7 @@ void append_joint(std::string& out, const RestSkeleton& rest, int joint, int dep
         out += inner + "}\n";
     }
     for (int c = 0; c < kNumJoints; ++c)
-        if (joint_parent(c) == joint) append_joint(out, rest, c, depth + 1);
+        if (joint_parent(c) == joint) append_joint(out, rest, c, depth + 1, exact);
     out += indent + "}\n";
 }
 
@@ -78,7 +78,7 @@ void depth_first(int joint, std::vector<int>& order) {
 
 std::string bvh_text(const RestSkeleton& rest, const SolvedMotion& solved) {
     std::string out = "HIERARCHY\n";
-    append_joint(out, rest, kRoot, 0);
+    append_joint(out, rest, kRoot, 0, solved.exact());
     char buf[64];
     std::snprintf(buf, sizeof buf, "MOTION\nFrames: %d\nFrame Time: %.8f\n", solved.frames, 1.0 / solved.fps);
     out += buf;
@@ -92,6 +92,11 @@ std::string bvh_text(const RestSkeleton& rest, const SolvedMotion& solved) {
         std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f", r.x * kBvhUnitsPerMetre, r.y * kBvhUnitsPerMetre, r.z * kBvhUnitsPerMetre);
         line += buf;
         for (int j : order) {
+            if (solved.exact() && j != kRoot) {
+                const glm::vec3 tr = solved.translations[static_cast<size_t>(t) * kNumJoints + j];
+                std::snprintf(buf, sizeof buf, " %.6f %.6f %.6f", tr.x * kBvhUnitsPerMetre, tr.y * kBvhUnitsPerMetre, tr.z * kBvhUnitsPerMetre);
+                line += buf;
+            }
             glm::dvec3 e = joint_is_leaf(j) ? glm::dvec3(0.0) : zxy_degrees(solved.rotation(t, j));
             if (t > 0) {
                 e.z = unwrap(e.z, previous[j].z);
@@ -129,7 +134,7 @@ BvhExportReport export_bvh(const std::string& path, const std::vector<Motion>& m
     std::vector<std::string> texts;
     for (const Motion& m : prepared) {
         const RestSkeleton rest = build_rest_skeleton({&m});
-        const SolvedMotion solved = solve_rotations(m, rest);
+        const SolvedMotion solved = solve_rotations(m, rest, SolveOptions{options.exact});
         texts.push_back(bvh_text(rest, solved));
         report.per_motion.push_back(compare_positions(m.joints, forward_kinematics(rest, solved)));
         report.rest.push_back(rest);

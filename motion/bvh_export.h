@@ -11,6 +11,9 @@
 //              too, so tools keep their names, always at zero rotation, each closed by an End Site
 //              half its bone's length further along the bone;
 //   MOTION     one line per frame at the motion's rate or --fps-out.
+// Exact mode (--exact): every joint gets 6 channels, its local translation (position channels
+// replace the OFFSET, as MotionBuilder and the Bandai Namco files use them) before the rotations,
+// so the file reproduces the input positions even where bone lengths vary over time.
 // Frame: the export frame of export_frame.h (Y up, facing +Z at the first frame, floor at 0) in
 // CENTIMETRES, the unit of most BVH data (Bandai Namco, Mixamo, MotionBuilder); Blender: import with
 // scale 0.01. One motion per file: several motions go to name_0.bvh, name_1.bvh, ...
@@ -28,6 +31,7 @@ constexpr double kBvhUnitsPerMetre = 100.0;  // centimetres
 
 struct BvhExportOptions {
     double fps_out = 0;  // resample to this rate; 0 keeps the motion's rate
+    bool exact = false;  // per-joint position channels too (see above)
 };
 
 struct BvhExportReport {
@@ -36,7 +40,8 @@ struct BvhExportReport {
     std::vector<RestSkeleton> rest;   // per file (metres)
 };
 
-// BVH text of one solved motion on its rest skeleton (both in metres, export frame).
+// BVH text of one solved motion on its rest skeleton (both in metres, export frame); exact mode
+// when the solved motion has translations.
 std::string bvh_text(const RestSkeleton& rest, const SolvedMotion& solved);
 
 // The files an export of `count` motions to `path` writes: `path` itself for one motion,

@@ -63,7 +63,7 @@ TEST_F(CliExportBad, BadRequestsExitTwoAndWriteNothing) {
         {"--motion " + clip + " --export " + bad + "/no/such/dir/x.glb", "does not exist"},
         {"--motion " + clip + " --export " + bad, "directory"},
         {"--motion " + clip + " --export " + bad + "/x.glb --features", "--features"},
-        {"--motion " + clip + " --export " + bad + "/x.bvh --exact", "--exact"},
+        {"--motion " + clip + " --export " + bad + "/x.npy --exact", "--exact"},
         {"--motion " + clip + " --export " + bad + "/x.npy --fps-out 30", "--fps-out"},
         {"--motion " + zero_clip + " --export " + bad + "/x.bvh", "zero-length bone"},
         {"--motion " + nan_clip + " --export " + bad + "/x.glb", "nan.npy"},

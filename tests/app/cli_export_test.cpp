@@ -111,7 +111,8 @@ TEST_F(CliExport, BvhOnePerMotion) {
     std::string out;
     ASSERT_EQ(run("--motion " + clip + " --export " + dir + "/one.bvh", &out), 0) << out;
     EXPECT_EQ(read_bvh(dir + "/one.bvh").frames, 30);
-    ASSERT_EQ(run("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/s.bvh --fps-out 30", &out), 0) << out;
+    ASSERT_EQ(run("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/s.bvh --fps-out 30 --exact", &out), 0) << out;
+    EXPECT_NE(out.find("exact mode"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(dir + "/s.bvh"));
     EXPECT_NEAR(read_bvh(dir + "/s_0.bvh").fps(), 30.0, 1e-3);
     EXPECT_TRUE(fs::exists(dir + "/s_1.bvh"));

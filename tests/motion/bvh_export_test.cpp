@@ -146,6 +146,19 @@ TEST(BvhExport, ImportsBackThroughLoadMotionFile) {
     EXPECT_LT(e.max, 1e-3);  // the synthetic body is rigid; resampling and placement are exact
 }
 
+TEST(BvhExport, ExactModeReproducesNonRigidInput) {
+    Motion m = test::synthetic_walk(30);
+    for (int t = 0; t < m.frames(); ++t) m.at(t, kLW) += glm::vec3(0, 0, 10.0f * std::sin(0.5f * t));  // stretching forearm
+    const std::string dir = test::make_temp_dir("bvh_exact");
+    export_bvh(dir + "/exact.bvh", {m}, {0, true});
+    export_bvh(dir + "/approx.bvh", {m}, {0, false});
+    const std::vector<Motion> expected = prepare_motions_for_export({m}, 0);
+    const BvhMotion exact = read_bvh(dir + "/exact.bvh");
+    for (const BvhJoint& j : exact.joints) EXPECT_EQ(j.channels.size(), j.end_site ? 0u : 6u) << j.name;
+    EXPECT_LT(compare_positions(expected[0].joints, read_back(exact)).max, 1e-5);
+    EXPECT_GT(compare_positions(expected[0].joints, read_back(read_bvh(dir + "/approx.bvh"))).max, 1e-3);
+}
+
 TEST(BvhExport, BadInputWritesNothing) {
     const std::string dir = test::make_temp_dir("bvh_bad");
     Motion nan = test::synthetic_walk(10);

@@ -253,6 +253,37 @@ TEST(Scene, TimelineAndSequenceFrames) {
     EXPECT_EQ(sequence_frames(1, 5), std::vector<int>{0});
 }
 
+TEST(Scene, SequenceFilmStripForMotionsInPlace) {
+    Scene scene;
+    SyntheticWalkParams p;
+    p.speed = 0.0f;
+    p.turn_rate = 0.0f;
+    scene.motions.push_back(prepare_scene_motion(make_synthetic_walk(p)));
+    scene.options.sequence = 5;
+    // In place: successive poses 0.55 m apart towards the body's left (+X in the display frame
+    // for a body facing +Z).
+    for (int k = 0; k < 5; ++k) {
+        const glm::vec3 o = sequence_pose_offset(scene, 0, k);
+        EXPECT_NEAR(o.x, 0.55f * k, 1e-4f);
+        EXPECT_NEAR(o.z, 0.0f, 1e-4f);
+    }
+    // Framing covers the spread poses.
+    const CameraScene cs = camera_scene(scene);
+    EXPECT_EQ(cs.points.size(), 5u * kNumJoints);
+    EXPECT_GT(cs.bounds.size().x, 4 * 0.55f);
+    scene.options.sequence_spacing = 0.0f;
+    EXPECT_EQ(sequence_pose_offset(scene, 0, 3), glm::vec3(0.0f));
+    // A walk moves by itself: no spreading.
+    Scene walk;
+    walk.motions.push_back(prepare_scene_motion(make_synthetic_walk()));
+    walk.options.sequence = 5;
+    EXPECT_EQ(sequence_pose_offset(walk, 0, 4), glm::vec3(0.0f));
+    // No sequence: nothing moves.
+    scene.options.sequence = 0;
+    scene.options.sequence_spacing = -1.0f;
+    EXPECT_EQ(sequence_pose_offset(scene, 0, 2), glm::vec3(0.0f));
+}
+
 TEST(Scene, TintsAndLayoutParsing) {
     Scene scene;
     scene.motions.push_back(prepare_scene_motion(make_synthetic_walk()));

@@ -196,6 +196,8 @@ Rendering:
 Benchmarks:
   --bench                 model inference benchmark
   --bench-render          offscreen rendering benchmark
+  --gui-script FILE       drive the window from a script, then exit (with --bench: GUI frame
+                          times; see app/state/gui_script.h, tests/app/gui_bench.script)
 
 Exit codes: 0 success, 2 bad usage or bad input, 1 other failure.
 )";

@@ -490,6 +490,9 @@ struct GuiApp::Impl {
                 app.references = refs;
                 app.training_vocabulary = vocab;
                 app.interp_cache.clear();
+                // Latents of another model live in another space: off the map.
+                for (int i = 0; i < app.samples.size(); ++i) app.samples[i].latent.clear();
+                app.samples_changed();
                 app.pca_version = -1;
                 app.tokens_for.clear();
                 if (!app.scripted && dir != app.default_dir) app.settings.model_dir = dir;

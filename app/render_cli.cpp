@@ -291,7 +291,13 @@ FpsResult measure_fps(HeadlessRenderer& renderer, Scene& scene, const Camera& ca
 }
 
 std::string self_executable() {
-    return std::filesystem::read_symlink("/proc/self/exe").string();
+    // When the binary was rebuilt while running, the link reads "... (deleted)": the path still
+    // names the new binary.
+    std::string path = std::filesystem::read_symlink("/proc/self/exe").string();
+    const std::string deleted = " (deleted)";
+    if (path.size() > deleted.size() && path.compare(path.size() - deleted.size(), deleted.size(), deleted) == 0)
+        path.resize(path.size() - deleted.size());
+    return path;
 }
 
 }  // namespace
@@ -338,7 +344,8 @@ int run_bench_render(const CliParams& params) {
     std::vector<double> start;
     for (int run = 0; run < 3; ++run) {
         const auto t0 = std::chrono::steady_clock::now();
-        std::system((shell_quote(self_executable()) + " --help >/dev/null 2>&1").c_str());
+        if (std::system((shell_quote(self_executable()) + " --help >/dev/null 2>&1").c_str()) != 0)
+            throw std::runtime_error("--bench-render: '" + self_executable() + " --help' failed");
         start.push_back(seconds_since(t0));
     }
     std::sort(start.begin(), start.end());

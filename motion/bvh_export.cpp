@@ -18,14 +18,18 @@ namespace {
 constexpr double kRadToDeg = 57.29577951308232;
 
 // Euler angles (degrees) with R = Rz(z) * Rx(x) * Ry(y), the BVH "Zrotation Xrotation Yrotation".
-// R[2][1] (row 2, column 1) = sin x; when cos x vanishes (gimbal lock) y is set to 0.
+// Row 2 of R is (-cos x sin y, sin x, cos x cos y), so x = atan2(R21, hypot(R20, R22)), which stays
+// accurate near +-90 degrees where asin(R21) does not (a knee bent by 89.98 degrees must not come
+// out as 90); at exact gimbal lock (cos x = 0) y is set to 0 and z takes the whole turn.
 glm::dvec3 zxy_degrees(const glm::quat& q) {
-    const glm::dmat3 m = glm::dmat3(glm::mat3_cast(q));
+    // In double, from the normalised quaternion: float rounding of the matrix would show as
+    // ~0.1 mm errors at the hands and toes.
+    const glm::dmat3 m = glm::mat3_cast(glm::normalize(glm::dquat(q.w, q.x, q.y, q.z)));
     auto at = [&](int row, int col) { return m[col][row]; };  // glm is column-major
-    const double sx = std::clamp(at(2, 1), -1.0, 1.0);
-    const double x = std::asin(sx);
+    const double cx = std::hypot(at(2, 0), at(2, 2));
+    const double x = std::atan2(at(2, 1), cx);
     double y, z;
-    if (std::fabs(sx) < 1.0 - 1e-9) {
+    if (cx > 1e-12) {
         z = std::atan2(-at(0, 1), at(1, 1));
         y = std::atan2(-at(2, 0), at(2, 2));
     } else {

@@ -105,7 +105,7 @@ TEST(BvhExport, RoundTripOnBandaiClips) {
     const std::string data = test::bandai_data_dir(1);
     TV_REQUIRE_DATA(data, "Bandai Namco dataset 1");
     const std::string dir = test::make_temp_dir("bandai");
-    double total = 0.0, worst = 0.0, worst_file_vs_fk = 0.0;
+    double total = 0.0, worst = 0.0, worst_file_vs_fk = 0.0, worst_exact = 0.0;
     size_t frames = 0;
     const std::vector<std::string> clips = test::list_files(data, ".bvh");
     for (const std::string& clip : clips) {
@@ -118,8 +118,12 @@ TEST(BvhExport, RoundTripOnBandaiClips) {
         total += e.mean * m.frames();
         frames += static_cast<size_t>(m.frames());
         worst = std::max(worst, e.max);
+        export_bvh(dir + "/exact.bvh", {m}, {0, true});
+        worst_exact = std::max(worst_exact, compare_positions(expected[0].joints, read_back(read_bvh(dir + "/exact.bvh"))).max);
     }
-    std::printf("BVH, Bandai Namco 1, %zu clips: FK error mean %.3f cm, max %.3f cm\n", clips.size(), 100 * total / frames, 100 * worst);
+    std::printf("BVH, Bandai Namco 1, %zu clips: FK error mean %.3f cm, max %.3f cm; --exact max %.5f cm\n", clips.size(),
+                100 * total / frames, 100 * worst, 100 * worst_exact);
+    EXPECT_LT(worst_exact, 1e-4);
     EXPECT_LT(worst_file_vs_fk, 1e-4);
     EXPECT_LT(total / frames, 0.005);
     EXPECT_LT(worst, 0.10);
@@ -157,6 +161,24 @@ TEST(BvhExport, ExactModeReproducesNonRigidInput) {
     for (const BvhJoint& j : exact.joints) EXPECT_EQ(j.channels.size(), j.end_site ? 0u : 6u) << j.name;
     EXPECT_LT(compare_positions(expected[0].joints, read_back(exact)).max, 1e-5);
     EXPECT_GT(compare_positions(expected[0].joints, read_back(read_bvh(dir + "/approx.bvh"))).max, 1e-3);
+}
+
+// Euler angles near gimbal lock: a knee bent by 89.98 .. 90.02 degrees about X (BVH's middle
+// axis) must come back exactly, not snapped to 90 (asin of a rounded matrix entry did that).
+TEST(BvhExport, NearGimbalLockAnglesStayExact) {
+    const RestSkeleton body = test::body_skeleton();
+    Motion display = make_motion(5, 12.5f);
+    for (int t = 0; t < 5; ++t) {
+        std::array<glm::quat, kNumJoints> q;
+        q.fill(glm::quat(1, 0, 0, 0));
+        q[kLK] = glm::angleAxis(glm::radians(89.98f + 0.01f * t), glm::vec3(1, 0, 0));
+        q[kRK] = glm::angleAxis(glm::radians(-90.0f), glm::vec3(1, 0, 0)) * glm::angleAxis(0.3f * t, glm::vec3(0, 1, 0));
+        forward_kinematics_frame(body, glm::vec3(0, 0.95f, 0), q.data(), nullptr, &display.joints[static_cast<size_t>(t) * kNumJoints]);
+    }
+    const Motion m = test::to_temos(display);
+    const std::string dir = test::make_temp_dir("bvh_gimbal");
+    export_bvh(dir + "/g.bvh", {m}, {0, true});
+    EXPECT_LT(compare_positions(prepare_motions_for_export({m}, 0)[0].joints, read_back(read_bvh(dir + "/g.bvh"))).max, 1e-5);
 }
 
 TEST(BvhExport, BadInputWritesNothing) {

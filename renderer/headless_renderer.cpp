@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace tv {
 
@@ -18,17 +19,24 @@ Image downsample(const Image& image, int factor) {
     out.height = image.height / factor;
     out.rgb.resize(static_cast<size_t>(out.width) * out.height * 3);
     const int n = factor * factor;
-    for (int y = 0; y < out.height; ++y)
+    const size_t in_row = static_cast<size_t>(image.width) * 3;
+    std::vector<int> sums(in_row);
+    for (int y = 0; y < out.height; ++y) {
+        // Sum `factor` input rows, then `factor` columns: two streaming passes per output row.
+        std::fill(sums.begin(), sums.end(), 0);
+        for (int dy = 0; dy < factor; ++dy) {
+            const std::uint8_t* row = image.rgb.data() + static_cast<size_t>(y * factor + dy) * in_row;
+            for (size_t i = 0; i < in_row; ++i) sums[i] += row[i];
+        }
+        std::uint8_t* dst = out.rgb.data() + static_cast<size_t>(y) * out.width * 3;
         for (int x = 0; x < out.width; ++x)
             for (int c = 0; c < 3; ++c) {
                 int sum = 0;
-                for (int dy = 0; dy < factor; ++dy) {
-                    const std::uint8_t* row = image.rgb.data() + (static_cast<size_t>(y * factor + dy) * image.width + x * factor) * 3;
-                    for (int dx = 0; dx < factor; ++dx) sum += row[dx * 3 + c];
-                }
+                for (int dx = 0; dx < factor; ++dx) sum += sums[(static_cast<size_t>(x) * factor + dx) * 3 + c];
                 // Rounded integer mean: exact and platform-independent.
-                out.rgb[(static_cast<size_t>(y) * out.width + x) * 3 + c] = static_cast<std::uint8_t>((sum + n / 2) / n);
+                dst[x * 3 + c] = static_cast<std::uint8_t>((sum + n / 2) / n);
             }
+    }
     return out;
 }
 

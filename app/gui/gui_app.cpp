@@ -256,6 +256,7 @@ struct GuiApp::Impl {
     // What the viewport texture shows; the 3D pass is skipped when nothing in it changed (the
     // motion advances at 12.5 fps, the window redraws at 60: most frames reuse the texture).
     std::vector<float> drawn_signature;
+    ImVec2 viewport_origin, viewport_size;  // where the 3D picture is in the window (scripts report it)
     bool drew_3d = false;  // this frame ran the 3D pass
 
     // Scene cache: prepared motions by sample id.
@@ -1241,6 +1242,8 @@ struct GuiApp::Impl {
         size.x = std::max(size.x, 16.0f);
         size.y = std::max(size.y, 16.0f);
         const ImVec2 origin = ImGui::GetCursorScreenPos();
+        viewport_origin = origin;
+        viewport_size = size;
         const int w = static_cast<int>(size.x), h = static_cast<int>(size.y);
         const std::vector<float> signature = viewport_signature(w, h);
         if (signature == drawn_signature && viewport_target.width() == w && viewport_target.height() == h) {
@@ -1838,6 +1841,9 @@ struct GuiApp::Impl {
         try {
             write_png(pending_screenshot, read_window_pixels(w, h));
             std::printf("screenshot: %s (%dx%d)\n", pending_screenshot.c_str(), w, h);
+            // The 3D picture's rectangle, so a test can tell the panels from the renderer's pixels.
+            std::printf("gui-script: viewport: %d %d %d %d\n", static_cast<int>(viewport_origin.x),
+                        static_cast<int>(viewport_origin.y), static_cast<int>(viewport_size.x), static_cast<int>(viewport_size.y));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "temos-viz: screenshot %s: %s\n", pending_screenshot.c_str(), e.what());
             script_failed = true;

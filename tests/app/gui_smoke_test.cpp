@@ -1,7 +1,9 @@
 // The real window under xvfb-run: the app is driven by a --gui-script (type a prompt, generate,
 // wait for the worker, move the timeline and the interpolation slider, screenshot, quit), and the
 // test checks the exit code, that the samples were generated and shown, and the screenshot against
-// a golden image.
+// a golden image: the panels (text, widgets, layout, the latent map) pixel for pixel within a
+// tolerance for text; the 3D viewport only for bodies drawn in colour, since its exact pixels are
+// the renderer's to pin (tests/renderer goldens) and change whenever the renderer improves.
 //
 // Model: the shipped default model (assets/default-model) when it exists; otherwise a random-weights
 // bundle of the official architecture made with the project's Python tools (tools/temos_reference.py
@@ -14,6 +16,7 @@
 // at its screenshot and runs with UPDATE_GOLDENS=1; until then the pixel comparison is skipped with
 // a message (everything else is still checked). On a mismatch the actual, expected and diff images
 // are written next to the test output.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -72,6 +75,11 @@ std::string random_bundle(std::string* why_not) {
     return bundle.string();
 }
 
+struct Rect {
+    int x = 0, y = 0, w = 0, h = 0;
+    bool contains(int px, int py) const { return px >= x && px < x + w && py >= y && py < y + h; }
+};
+
 struct Diff {
     double failing_fraction = 0;  // pixels with a channel off by more than kChannelTolerance
     double mean_abs = 0;          // over all channels, in 1/255
@@ -87,14 +95,20 @@ constexpr int kChannelTolerance = 24;
 constexpr double kMaxFailingFraction = 0.015;
 constexpr double kMaxMeanAbs = 2.0;
 
-Diff compare(const Image& a, const Image& b) {
+// Compares everything outside `skip`.
+Diff compare(const Image& a, const Image& b, const Rect& skip) {
     Diff d;
     d.diff.width = a.width;
     d.diff.height = a.height;
     d.diff.rgb.assign(a.rgb.size(), 0);
-    size_t failing = 0;
+    size_t failing = 0, compared = 0;
     double sum = 0;
     for (size_t p = 0; p < a.rgb.size() / 3; ++p) {
+        if (skip.contains(static_cast<int>(p % static_cast<size_t>(a.width)), static_cast<int>(p / static_cast<size_t>(a.width)))) {
+            d.diff.rgb[p * 3 + 2] = 80;  // blue: not compared
+            continue;
+        }
+        ++compared;
         int worst = 0;
         for (int c = 0; c < 3; ++c) {
             const int delta = std::abs(int(a.rgb[p * 3 + c]) - int(b.rgb[p * 3 + c]));
@@ -108,9 +122,23 @@ Diff compare(const Image& a, const Image& b) {
             d.diff.rgb[p * 3 + 1] = static_cast<std::uint8_t>(std::min(255, worst * 8));
         }
     }
-    d.failing_fraction = static_cast<double>(failing) / static_cast<double>(a.rgb.size() / 3);
-    d.mean_abs = sum / static_cast<double>(a.rgb.size());
+    d.failing_fraction = static_cast<double>(failing) / static_cast<double>(std::max<size_t>(compared, 1));
+    d.mean_abs = sum / static_cast<double>(std::max<size_t>(compared, 1) * 3);
     return d;
+}
+
+// Fraction of a rectangle's pixels in clear colour (channel spread > 80): the tinted bodies and
+// contact markers; the stage (background, floor, grid, shadows) is grey.
+double coloured_fraction(const Image& im, const Rect& r) {
+    size_t n = 0, total = 0;
+    for (int y = r.y; y < r.y + r.h && y < im.height; ++y)
+        for (int x = r.x; x < r.x + r.w && x < im.width; ++x) {
+            const std::uint8_t* p = &im.rgb[(static_cast<size_t>(y) * im.width + x) * 3];
+            const int spread = std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
+            n += spread > 80;
+            ++total;
+        }
+    return total ? static_cast<double>(n) / static_cast<double>(total) : 0.0;
 }
 
 // FNV-1a over config.json and the weights' size: cheap, and changes with any retraining.
@@ -185,6 +213,13 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     ASSERT_EQ(actual.width, 1280);
     ASSERT_EQ(actual.height, 720);
     const std::string renderer = line_after(out, "gui-script: gl: ");
+    Rect viewport;
+    std::istringstream(line_after(out, "gui-script: viewport: ")) >> viewport.x >> viewport.y >> viewport.w >> viewport.h;
+    ASSERT_GT(viewport.w, 200) << out;
+    ASSERT_GT(viewport.h, 200) << out;
+    // Four bodies in their colours: 8 % of this viewport with the random model, a few % with
+    // smaller framings; the empty stage has none.
+    EXPECT_GT(coloured_fraction(actual, viewport), 0.005) << "the viewport shows no coloured skeletons";
     const std::string golden = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tests/app/gui_goldens/smoke_" + model_name + "_" +
                                model_fingerprint(model) + ".png";
     const std::string golden_renderer = golden.substr(0, golden.size() - 4) + ".renderer.txt";
@@ -205,7 +240,7 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     const Image expected = decode_png(read_file(golden), golden);
     ASSERT_EQ(expected.width, actual.width);
     ASSERT_EQ(expected.height, actual.height);
-    const Diff d = compare(actual, expected);
+    const Diff d = compare(actual, expected, viewport);
     if (d.failing_fraction > kMaxFailingFraction || d.mean_abs > kMaxMeanAbs) {
         write_png(dir + "/actual.png", actual);
         write_png(dir + "/expected.png", expected);

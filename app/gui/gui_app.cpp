@@ -1906,7 +1906,7 @@ struct GuiApp::Impl {
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         take_pending_screenshot();
         window->swap_buffers();
-        glFinish();  // frame time includes the GPU's work (llvmpipe renders on the CPU)
+        if (bench) glFinish();  // measured frame time includes the GPU's work (llvmpipe renders on the CPU)
 
         const double t1 = now_seconds();
         frame_ms = 0.9 * frame_ms + 0.1 * (t1 - t0) * 1000.0;

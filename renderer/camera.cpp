@@ -163,11 +163,22 @@ Camera resolve_camera(const Camera& camera, const CameraScene& scene, float aspe
             if (c.auto_azimuth) c.azimuth_deg = scene.preferred_azimuth_deg;
             frame_points(c, scene.points, aspect);
             break;
-        case CameraMode::kFollow:
+        case CameraMode::kFollow: {
             // Look at the body's middle (about the root height of the display-scale body).
             c.target = glm::vec3(scene.current_root.x, scene.floor_y + 0.8f, scene.current_root.z);
             if (c.distance <= 0.0f) c.distance = 4.0f;
+            // Back off as far as needed to keep every current pose in view (several motions).
+            glm::vec3 right, up, back;
+            camera_basis(c, right, up, back);
+            const float ty = std::tan(radians(c.fov_y_deg) * 0.5f) * (1.0f - 2.0f * std::clamp(c.frame_margin, 0.0f, 0.4f));
+            const float tx = ty * aspect;
+            for (const glm::vec3& p : scene.current_points) {
+                const glm::vec3 d = p - c.target;
+                const float x = glm::dot(d, right), y = glm::dot(d, up), z = glm::dot(d, back);
+                c.distance = std::max({c.distance, z + std::abs(x) / tx, z + std::abs(y) / ty});
+            }
             break;
+        }
         case CameraMode::kOrbit:
             if (c.auto_target && !scene.bounds.empty()) c.target = scene.bounds.center();
             break;

@@ -81,6 +81,7 @@ struct CameraScene {
     std::vector<glm::vec3> points;      // every visible joint of every frame (what framing fits)
     Bounds bounds;                      // their box
     glm::vec3 current_root{0.0f};       // centroid of the visible roots now (what kFollow tracks)
+    std::vector<glm::vec3> current_points;  // every visible joint now (what kFollow keeps in view)
     float floor_y = 0.0f;               // the ground height
     float preferred_azimuth_deg = 35.0f;  // kAuto with auto_azimuth
 };
@@ -88,8 +89,9 @@ struct CameraScene {
 // Resolves a camera in one of the automatic modes for the current scene, once per frame:
 //   kAuto: azimuth from the scene when auto_azimuth, then frame_points(points).
 //   kFront / kSide / kTop: preset azimuth/elevation, then frame_points(points).
-//   kFollow: target = current root (at a fixed height above the floor); azimuth, elevation and
-//            distance unchanged (distance <= 0 is replaced by 4 m).
+//   kFollow: target = current root (at a fixed height above the floor); azimuth and elevation
+//            unchanged; the distance is camera.distance (<= 0: 4 m), or more when the current
+//            poses (several motions) would not fit otherwise.
 //   kOrbit: unchanged, except the target at the centre of the bounds when auto_target.
 Camera resolve_camera(const Camera& camera, const CameraScene& scene, float aspect);
 

@@ -219,6 +219,12 @@ glm::vec3 sequence_pose_offset(const Scene& scene, int index, int k) {
 CameraScene camera_scene(const Scene& scene) {
     CameraScene c;
     const std::vector<glm::vec3> offsets = layout_offsets(scene);
+    for (size_t i = 0; i < scene.motions.size(); ++i) {
+        const SceneMotion& m = scene.motions[i];
+        if (!m.visible || m.frames() == 0) continue;
+        const int f = m.frame_at(scene.time);
+        for (int j = 0; j < kNumJoints; ++j) c.current_points.push_back(m.at(f, j) + offsets[i]);
+    }
     if (scene.options.sequence >= 2) {
         // A sequence still frames exactly the poses it shows.
         for (size_t i = 0; i < scene.motions.size(); ++i) {

@@ -117,6 +117,21 @@ TEST(Camera, PresetsAndFollow) {
     const glm::vec3 root2 = scene.motions[0].at(scene.motions[0].frame_at(2.5), kRoot);
     EXPECT_NEAR(later.target.z, root2.z, 1e-5f);
     EXPECT_GT(glm::length(later.target - follow.target), 0.5f);
+    EXPECT_FLOAT_EQ(follow.distance, 4.0f);  // one body fits at the default distance
+    // Several bodies far apart: following backs off until every current pose is in view.
+    Scene wide = scene;
+    wide.motions.push_back(scene.motions[0]);
+    wide.motions.push_back(scene.motions[0]);
+    wide.options.layout = SceneLayout::kRow;
+    wide.options.row_gap = 3.0f;
+    const CameraScene wcs = camera_scene(wide);
+    const Camera wf = resolve_camera(parse_camera_spec("follow"), wcs, 1.5f);
+    EXPECT_GT(wf.distance, 4.0f);
+    for (const glm::vec3& q : wcs.current_points) {
+        const glm::vec2 pr = project(wf, 1.5f, q);
+        EXPECT_LE(std::abs(pr.x), 1.0f - 2.0f * wf.frame_margin + 1e-3f);
+        EXPECT_LE(std::abs(pr.y), 1.0f - 2.0f * wf.frame_margin + 1e-3f);
+    }
     // Orbit with auto target: the given angles, the target at the scene centre.
     const Camera orbit = resolve_camera(parse_camera_spec("orbit:10,20,7"), cs, 1.5f);
     EXPECT_FLOAT_EQ(orbit.distance, 7.0f);

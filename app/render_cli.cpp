@@ -265,7 +265,8 @@ double process_cpu_seconds() {
 }
 
 struct FpsResult {
-    double fps = 0.0;           // wall clock
+    double fps = 0.0;           // wall clock, whole run
+    double best_fps = 0.0;      // best window of 10 frames (least disturbed by other processes)
     double cpu_ms = 0.0;        // process CPU time per frame, all llvmpipe threads together
 };
 
@@ -283,8 +284,15 @@ FpsResult measure_fps(HeadlessRenderer& renderer, Scene& scene, const Camera& ca
     const auto t0 = std::chrono::steady_clock::now();
     const double cpu0 = process_cpu_seconds();
     int n = 0;
-    while (n < 30 || (seconds_since(t0) < 2.0 && n < 2000)) frame(n++);
     FpsResult r;
+    auto window_start = std::chrono::steady_clock::now();
+    while (n < 30 || (seconds_since(t0) < 2.0 && n < 2000)) {
+        frame(n++);
+        if (n % 10 == 0) {
+            r.best_fps = std::max(r.best_fps, 10.0 / seconds_since(window_start));
+            window_start = std::chrono::steady_clock::now();
+        }
+    }
     r.fps = n / seconds_since(t0);
     r.cpu_ms = 1000.0 * (process_cpu_seconds() - cpu0) / n;
     return r;
@@ -312,9 +320,10 @@ int run_bench_render(const CliParams& params) {
         Scene scene = bench_scene(skeletons);
         const FpsResult drawn = measure_fps(renderer, scene, camera, width, height, false, 1);
         const FpsResult read = measure_fps(renderer, scene, camera, width, height, true, default_supersample(width, height));
-        std::printf("  %d skeleton%s at %dx%d: %6.1f fps drawn (window path, %.1f CPU ms/frame); %5.1f fps read back with %dx supersampling (snapshot path, %.1f CPU ms/frame)\n",
-                    skeletons, skeletons > 1 ? "s" : " ", width, height, drawn.fps, drawn.cpu_ms, read.fps,
-                    default_supersample(width, height), read.cpu_ms);
+        std::printf("  %d skeleton%s at %dx%d: window path (draw) %6.1f fps (best 10 frames %6.1f), %5.1f CPU ms/frame\n",
+                    skeletons, skeletons > 1 ? "s" : " ", width, height, drawn.fps, drawn.best_fps, drawn.cpu_ms);
+        std::printf("                          snapshot path (%dx supersampled, read back) %5.1f fps (best %5.1f), %5.1f CPU ms/frame\n",
+                    default_supersample(width, height), read.fps, read.best_fps, read.cpu_ms);
     }
 
     // One snapshot process, start to PNG: the binary itself on a synthetic NPY motion.

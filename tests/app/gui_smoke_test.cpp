@@ -11,7 +11,7 @@
 // its own golden. Skips with a message when xvfb-run (or, for the fallback, python3-torch) is absent.
 //
 // Goldens: tests/app/gui_goldens/smoke_<model>_<fingerprint>.png, with the GL renderer string that
-// made them in the matching .renderer.txt. The fingerprint (of config.json and the weights' size)
+// made them in the matching .renderer.txt. The fingerprint (of config.json and the weights)
 // ties a golden to one set of weights: a retrained default model has no golden until someone looks
 // at its screenshot and runs with UPDATE_GOLDENS=1; until then the pixel comparison is skipped with
 // a message (everything else is still checked). On a mismatch the actual, expected and diff images
@@ -24,6 +24,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "motion/file_io.h"
 #include "renderer/offscreen.h"
@@ -61,7 +62,12 @@ std::string random_bundle(std::string* why_not) {
     fs::create_directories(root);
     const std::string rel = (root / "release").string();
     std::string out;
-    const std::string cmd = "/usr/bin/python3 " + src + "/tools/temos_reference.py checkpoint --out " + rel + " --seed 1234 && " +
+    // temos_reference.py seeds torch only after building the model, so parameters created in
+    // constructors (e.g. the mu/logvar tokens) would differ per run; seeding first makes the
+    // bundle, and with it the golden, the same on every machine.
+    const std::string cmd = "/usr/bin/python3 -c \"import runpy, sys, torch; torch.manual_seed(1234); "
+                            "sys.argv = ['temos_reference.py', 'checkpoint', '--out', '" + rel + "', '--seed', '1234']; "
+                            "runpy.run_path('" + src + "/tools/temos_reference.py', run_name='__main__')\" && " +
                             "/usr/bin/python3 " + src + "/tools/convert_temos_checkpoint.py --run " + rel +
                             "/pretrained_models/kit-mmm-xyz/3l49g7hv --stats " + rel +
                             "/deps/transforms/joints2jfeats/rifke/kit-mmm-xyz --vocab " + vocab + " --out " +
@@ -141,17 +147,32 @@ double coloured_fraction(const Image& im, const Rect& r) {
     return total ? static_cast<double>(n) / static_cast<double>(total) : 0.0;
 }
 
-// FNV-1a over config.json and the weights' size: cheap, and changes with any retraining.
+// FNV-1a over config.json without its free-text provenance (which names the folders the bundle was
+// made from) and over the weights' bytes: the same weights give the same golden on any machine.
 std::string model_fingerprint(const std::string& dir) {
-    std::string bytes = read_file(dir + "/config.json");
-    std::error_code ec;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
-        if (entry.path().extension() == ".safetensors") bytes += entry.path().filename().string() + std::to_string(entry.file_size(ec));
+    nlohmann::json config = nlohmann::json::parse(read_file(dir + "/config.json"));
+    config.erase("provenance");
     std::uint32_t h = 2166136261u;
-    for (unsigned char c : bytes) h = (h ^ c) * 16777619u;
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "%08x", h);
-    return buf;
+    auto add = [&h](const char* data, size_t n) {
+        for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 16777619u;
+    };
+    const std::string c = config.dump();
+    add(c.data(), c.size());
+    std::vector<fs::path> weights;
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.path().extension() == ".safetensors") weights.push_back(entry.path());
+    std::sort(weights.begin(), weights.end());
+    std::vector<char> buf(1 << 20);
+    for (const fs::path& w : weights) {
+        std::ifstream in(w, std::ios::binary);
+        while (in) {
+            in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+            add(buf.data(), static_cast<size_t>(in.gcount()));
+        }
+    }
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "%08x", h);
+    return hex;
 }
 
 std::string line_after(const std::string& text, const std::string& prefix) {

@@ -218,6 +218,8 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     const std::string cmd = "XDG_CONFIG_HOME=" + dir + "/config xvfb-run -a -s '-screen 0 1280x720x24' " +
                             std::string(TEMOS_VIZ_BINARY) + " --model " + model + " --gui-script " + dir + "/smoke.script";
     const int code = test::run_command(cmd, &out);
+    if (code == 2 && out.find("this build has no window") != std::string::npos)
+        GTEST_SKIP() << "skipped: temos-viz was built without the window (TEMOS_VIZ_BUILD_GUI=OFF)";
     ASSERT_EQ(code, 0) << out;
     EXPECT_EQ(line_after(out, "gui-script: samples on screen: "), "4") << out;
     ASSERT_TRUE(fs::exists(shot)) << out;
@@ -281,6 +283,7 @@ TEST(GuiSmoke, BadScriptIsAnInputError) {
                                            " --gui-script " + dir + "/bad.script",
                                        &out);
     EXPECT_EQ(code, 2) << out;
+    if (out.find("this build has no window") != std::string::npos) return;  // refused before parsing: also exit 2
     EXPECT_NE(out.find("bad.script:2: unknown command 'fly'"), std::string::npos) << out;
 }
 

@@ -75,7 +75,7 @@ std::string format_motion_info(const Motion& motion) {
                                     hi.y - lo.y, hi.z - lo.z));
         line(out, "stature:", format("%.2f m (estimated from the head height)", estimate_stature_m(motion)));
         const double skate = foot_skating_ratio(motion);
-        line(out, "foot skating:", format("%.3f (%.1f%% of frames have a heel/toe below 5 cm moving over 2.5 cm per 1/12.5 s)",
+        line(out, "foot skating:", format("%.3f (%.1f%% of frames with a heel/toe in floor contact sliding over 2.5 cm per 1/12.5 s)",
                                           skate, 100.0 * skate));
     }
     return out;

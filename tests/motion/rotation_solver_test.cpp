@@ -18,47 +18,13 @@
 #include "motion/error.h"
 #include "motion/export_frame.h"
 #include "motion/import.h"
+#include "tests/motion/synthetic_body.h"
 #include "tests/test_support.h"
 
 namespace tv {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-
-// Local rest offsets of a plausible 1.7 m body in the display frame (Y up, facing +Z, left +X).
-std::array<glm::vec3, kNumJoints> body_offsets() {
-    std::array<glm::vec3, kNumJoints> o{};
-    o[kRoot] = {0, 0.95f, 0};
-    o[kBP] = {0, 0.10f, 0};
-    o[kBT] = {0, 0.16f, 0};
-    o[kBLN] = {0, 0.22f, 0};
-    o[kBUN] = {0, 0.14f, 0};
-    o[kLS] = {0.16f, -0.03f, 0.01f};
-    o[kLE] = {0.28f, 0, 0};
-    o[kLW] = {0.25f, 0, 0};
-    o[kRS] = {-0.16f, -0.03f, 0.01f};
-    o[kRE] = {-0.28f, 0, 0};
-    o[kRW] = {-0.25f, 0, 0};
-    o[kLH] = {0.09f, -0.08f, 0.0f};
-    o[kLK] = {0, -0.42f, 0};
-    o[kLA] = {0, -0.40f, 0};
-    o[kLMrot] = {0, -0.05f, 0};
-    o[kLF] = {0, 0, 0.16f};
-    o[kRH] = {-0.09f, -0.08f, 0.0f};
-    o[kRK] = {0, -0.42f, 0};
-    o[kRA] = {0, -0.40f, 0};
-    o[kRMrot] = {0, -0.05f, 0};
-    o[kRF] = {0, 0, 0.16f};
-    return o;
-}
-
-RestSkeleton generator_skeleton() {
-    RestSkeleton r;
-    r.offsets = body_offsets();
-    for (int j = 0; j < kNumJoints; ++j)
-        r.world[j] = joint_parent(j) < 0 ? r.offsets[j] : r.world[joint_parent(j)] + r.offsets[j];
-    return r;
-}
 
 using Pose = std::array<glm::quat, kNumJoints>;
 Pose identity_pose() {
@@ -67,9 +33,9 @@ Pose identity_pose() {
     return p;
 }
 
-// A motion from per-frame local rotations and root positions on the generator skeleton.
+// A motion from per-frame local rotations and root positions on the shared synthetic body (tests/motion/synthetic_body.h).
 Motion motion_from_poses(const std::vector<Pose>& poses, const std::vector<glm::vec3>& roots, float fps = 12.5f) {
-    const RestSkeleton gen = generator_skeleton();
+    const RestSkeleton gen = test::body_skeleton();
     Motion m = make_motion(static_cast<int>(poses.size()), fps);
     for (size_t t = 0; t < poses.size(); ++t)
         forward_kinematics_frame(gen, roots[t], poses[t].data(), nullptr, &m.joints[t * kNumJoints]);
@@ -114,7 +80,7 @@ TEST(RotationSolver, TPoseSolvesToIdentityAndRestMatchesBody) {
         for (int j = 0; j < kNumJoints; ++j)
             EXPECT_LT(rotation_distance(s.motion.rotation(t, j), glm::quat(1, 0, 0, 0)), 1e-3f) << joint_code(j);
     // The rest skeleton is the body itself, standing on the floor (toes and heels at y = 0).
-    const auto o = body_offsets();
+    const auto o = test::body_offsets();
     for (int j = 1; j < kNumJoints; ++j) EXPECT_LT(glm::length(s.rest.offsets[j] - o[j]), 1e-5f) << joint_code(j);
     EXPECT_NEAR(s.rest.world[kLF].y, 0.0f, 1e-5f);
     EXPECT_NEAR(s.rest.world[kRMrot].y, 0.0f, 1e-5f);
@@ -221,7 +187,7 @@ TEST(RotationSolver, RandomPosesWithNoisyBoneLengths) {
     std::mt19937 rng(7);
     std::normal_distribution<float> angle(0.0f, 0.5f);
     std::uniform_real_distribution<float> noise(-0.02f, 0.02f);
-    const RestSkeleton gen = generator_skeleton();
+    const RestSkeleton gen = test::body_skeleton();
     Motion m = make_motion(50, 12.5f);
     Pose p = identity_pose();
     for (int t = 0; t < 50; ++t) {

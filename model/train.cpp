@@ -348,6 +348,10 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
                              ") differs from the options");
         torch::load(model, (ckpt_dir / "model.pt").string());
         torch::load(optimizer, (ckpt_dir / "optimizer.pt").string());
+        // The loaded state carries the old learning rate; the options' one wins (lets a resumed run
+        // anneal, e.g. --lr 1e-4 after a phase at 2e-4).
+        for (auto& group : optimizer.param_groups())
+            static_cast<torch::optim::AdamWOptions&>(group.options()).lr(o.lr);
         history = history_from_json(state.at("history"));
         start_epoch = state.at("epoch").get<int>() + 1;
         steps = state.at("steps").get<long long>();

@@ -16,29 +16,14 @@
 #include "model/temos_net.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "tests/model/python_tools_support.h"
 #include "tests/test_support.h"
 
 namespace {
 
-const std::string kPython = "/usr/bin/python3";
-const std::string kTools = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tools";
-
-bool have_torch() {
-    static const int rc = tv::test::run_command(kPython + " -c 'import torch'");
-    return rc == 0;
-}
-
-#define REQUIRE_TORCH()                                                                      \
-    do {                                                                                     \
-        if (!have_torch())                                                                   \
-            GTEST_SKIP() << "skipped: " << kPython << " with python3-torch not available " \
-                         << "(apt-get install python3-torch)";                               \
-    } while (0)
-
-std::string vocab_path() {
-    const std::string data = tv::test::shared_data_dir();
-    return data.empty() ? "" : data + "/fixtures/bert/vocab.txt";
-}
+using tv::test::kPython;
+using tv::test::kTools;
+using tv::test::vocab_path;
 
 int convert(const std::string& run, const std::string& stats, const std::string& vocab,
             const std::string& out, std::string* output, const std::string& extra = "") {

@@ -166,6 +166,22 @@ def encoder_stack():
     return nn.TransformerEncoder(layer, num_layers=LAYERS)
 
 
+def encode_with_distribution_tokens(enc, x, mask):
+    """The encoder pass the text and motion encoders share: mu and logvar tokens in front of the
+    embedded sequence x (batch-first, [B, T, LATENT]), positional encoding, the transformer with the
+    padding masked; returns (mu, logvar). `enc` holds mu_token, logvar_token, sequence_pos_encoding
+    and seqTransEncoder (the official attribute names, hence the checkpoint's key names)."""
+    bs = x.shape[0]
+    x = x.permute(1, 0, 2)
+    mu_token = torch.tile(enc.mu_token, (bs,)).reshape(bs, -1)
+    logvar_token = torch.tile(enc.logvar_token, (bs,)).reshape(bs, -1)
+    xseq = torch.cat((mu_token[None], logvar_token[None], x), 0)
+    aug_mask = torch.cat((torch.ones((bs, 2), dtype=torch.bool), mask), 1)
+    xseq = enc.sequence_pos_encoding(xseq)
+    final = enc.seqTransEncoder(xseq, src_key_padding_mask=~aug_mask)
+    return final[0], final[1]
+
+
 class TextEncoder(nn.Module):
     """DistilbertActorAgnosticEncoder: ReLU then Linear 768 -> 256, mu/logvar tokens, PE, 6 layers."""
 
@@ -179,16 +195,7 @@ class TextEncoder(nn.Module):
         self.seqTransEncoder = encoder_stack()
 
     def forward(self, ids, mask):
-        x = self.projection(self.text_model(ids, mask))
-        bs = x.shape[0]
-        x = x.permute(1, 0, 2)
-        mu_token = torch.tile(self.mu_token, (bs,)).reshape(bs, -1)
-        logvar_token = torch.tile(self.logvar_token, (bs,)).reshape(bs, -1)
-        xseq = torch.cat((mu_token[None], logvar_token[None], x), 0)
-        aug_mask = torch.cat((torch.ones((bs, 2), dtype=torch.bool), mask), 1)
-        xseq = self.sequence_pos_encoding(xseq)
-        final = self.seqTransEncoder(xseq, src_key_padding_mask=~aug_mask)
-        return final[0], final[1]
+        return encode_with_distribution_tokens(self, self.projection(self.text_model(ids, mask)), mask)
 
 
 class MotionEncoder(nn.Module):
@@ -201,16 +208,7 @@ class MotionEncoder(nn.Module):
         self.seqTransEncoder = encoder_stack()
 
     def forward(self, features, mask):
-        x = self.skel_embedding(features)
-        bs = x.shape[0]
-        x = x.permute(1, 0, 2)
-        mu_token = torch.tile(self.mu_token, (bs,)).reshape(bs, -1)
-        logvar_token = torch.tile(self.logvar_token, (bs,)).reshape(bs, -1)
-        xseq = torch.cat((mu_token[None], logvar_token[None], x), 0)
-        aug_mask = torch.cat((torch.ones((bs, 2), dtype=torch.bool), mask), 1)
-        xseq = self.sequence_pos_encoding(xseq)
-        final = self.seqTransEncoder(xseq, src_key_padding_mask=~aug_mask)
-        return final[0], final[1]
+        return encode_with_distribution_tokens(self, self.skel_embedding(features), mask)
 
 
 class MotionDecoder(nn.Module):

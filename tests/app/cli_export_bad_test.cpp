@@ -8,8 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "motion/file_io.h"
-#include "motion/npy.h"
-#include "motion/resample.h"
+#include "tests/app/cli_support.h"
 #include "tests/motion/synthetic_body.h"
 #include "tests/test_support.h"
 
@@ -18,18 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = TEMOS_VIZ_BINARY;
-
-int run(const std::string& args, std::string* output = nullptr) {
-    return test::run_command(kBinary + " --headless " + args, output);
-}
-
-// A motion file as the official sampling scripts write it: [T,21,3] float64 at 100 fps.
-std::string write_clip(const std::string& dir, const std::string& name, const Motion& m) {
-    const std::string path = dir + "/" + name;
-    write_npy_file(path, motion_to_npy(upsample_linear(m, 8)), NpyDtype::kFloat64);
-    return path;
-}
+using test::kBinary;
+using test::run_headless;
+using test::write_official_clip;
 
 class CliExportBad : public ::testing::Test {
 protected:
@@ -37,7 +27,7 @@ protected:
         if (!fs::exists(kBinary)) GTEST_SKIP() << "skipped: " << kBinary << " not built";
         dir = test::make_temp_dir("cli");
         walk = test::synthetic_walk(30);
-        clip = write_clip(dir, "walk.npy", walk);
+        clip = write_official_clip(dir, "walk.npy", walk);
     }
     std::string dir, clip;
     Motion walk;
@@ -49,10 +39,10 @@ TEST_F(CliExportBad, BadRequestsExitTwoAndWriteNothing) {
     // A zero-length bone in one frame (elbow on the wrist) and a motion with NaN.
     Motion zero = walk;
     zero.at(10, kLW) = zero.at(10, kLE);
-    const std::string zero_clip = write_clip(dir, "zero.npy", zero);
+    const std::string zero_clip = write_official_clip(dir, "zero.npy", zero);
     Motion nan = walk;
     nan.at(5, kRK).y = std::nanf("");
-    const std::string nan_clip = write_clip(dir, "nan.npy", nan);
+    const std::string nan_clip = write_official_clip(dir, "nan.npy", nan);
     struct Case {
         std::string args, message;
     };
@@ -70,7 +60,7 @@ TEST_F(CliExportBad, BadRequestsExitTwoAndWriteNothing) {
     };
     for (const Case& c : cases) {
         std::string out;
-        EXPECT_EQ(run(c.args, &out), 2) << c.args << "\n" << out;
+        EXPECT_EQ(run_headless(c.args, &out), 2) << c.args << "\n" << out;
         EXPECT_NE(out.find(c.message), std::string::npos) << c.args << "\n" << out;
         EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "not a one-line message:\n" << out;
     }
@@ -80,7 +70,7 @@ TEST_F(CliExportBad, BadRequestsExitTwoAndWriteNothing) {
     fs::permissions(dir + "/ro", fs::perms::owner_read | fs::perms::owner_exec);
     std::string out;
     if (test::run_command("touch " + dir + "/ro/probe") != 0) {
-        EXPECT_EQ(run("--motion " + clip + " --export " + dir + "/ro/x.glb", &out), 2) << out;
+        EXPECT_EQ(run_headless("--motion " + clip + " --export " + dir + "/ro/x.glb", &out), 2) << out;
         EXPECT_NE(out.find("not writable"), std::string::npos) << out;
     }
     fs::remove(dir + "/ro/probe");

@@ -10,7 +10,7 @@
 #include "motion/features.h"
 #include "motion/file_io.h"
 #include "motion/npy.h"
-#include "motion/resample.h"
+#include "tests/app/cli_support.h"
 #include "tests/motion/synthetic_body.h"
 #include "tests/test_support.h"
 
@@ -19,19 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = TEMOS_VIZ_BINARY;
+using test::kBinary;
+using test::run_headless;
+using test::write_official_clip;
 const std::string kValidator = std::string(TEMOS_VIZ_SOURCE_DIR) + "/tests/gltf_validator";
-
-int run(const std::string& args, std::string* output = nullptr) {
-    return test::run_command(kBinary + " --headless " + args, output);
-}
-
-// A motion file as the official sampling scripts write it: [T,21,3] float64 at 100 fps.
-std::string write_clip(const std::string& dir, const std::string& name, const Motion& m) {
-    const std::string path = dir + "/" + name;
-    write_npy_file(path, motion_to_npy(upsample_linear(m, 8)), NpyDtype::kFloat64);
-    return path;
-}
 
 bool validator_available() {
     return fs::exists(kValidator + "/node_modules/gltf-validator") && test::run_command("node --version") == 0;
@@ -49,9 +40,9 @@ protected:
         if (!fs::exists(kBinary)) GTEST_SKIP() << "skipped: " << kBinary << " not built";
         dir = test::make_temp_dir("cli");
         walk = test::synthetic_walk(30);
-        clip = write_clip(dir, "walk.npy", walk);
-        clip2 = write_clip(dir, "walk2.npy", test::synthetic_walk(30, 12.5f, -1.0f));
-        clip_long = write_clip(dir, "long.npy", test::synthetic_walk(41));
+        clip = write_official_clip(dir, "walk.npy", walk);
+        clip2 = write_official_clip(dir, "walk2.npy", test::synthetic_walk(30, 12.5f, -1.0f));
+        clip_long = write_official_clip(dir, "long.npy", test::synthetic_walk(41));
     }
     std::string dir, clip, clip2, clip_long;
     Motion walk;
@@ -59,7 +50,7 @@ protected:
 
 TEST_F(CliExport, NpyJointsAt100FpsLikeTheOfficialScripts) {
     std::string out;
-    ASSERT_EQ(run("--motion " + clip + " --export " + dir + "/out.npy", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --export " + dir + "/out.npy", &out), 0) << out;
     const NpyArray a = read_npy_file(dir + "/out.npy");
     EXPECT_EQ(a.dtype, NpyDtype::kFloat64);
     ASSERT_EQ(a.shape, (std::vector<size_t>{29 * 8 + 1, 21, 3}));
@@ -76,31 +67,31 @@ TEST_F(CliExport, NpyJointsAt100FpsLikeTheOfficialScripts) {
 
 TEST_F(CliExport, NpyStacksSamplesAndRefusesUnequalLengths) {
     std::string out;
-    ASSERT_EQ(run("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/two.npy", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/two.npy", &out), 0) << out;
     EXPECT_EQ(read_npy_file(dir + "/two.npy").shape, (std::vector<size_t>{2, 29 * 8 + 1, 21, 3}));
-    EXPECT_EQ(run("--motion " + clip + " --motion " + clip_long + " --export " + dir + "/bad.npy", &out), 2);
+    EXPECT_EQ(run_headless("--motion " + clip + " --motion " + clip_long + " --export " + dir + "/bad.npy", &out), 2);
     EXPECT_NE(out.find("different lengths"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(dir + "/bad.npy"));
 }
 
 TEST_F(CliExport, NpyFeatures) {
     std::string out;
-    ASSERT_EQ(run("--motion " + clip + " --export " + dir + "/f.npy --features", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --export " + dir + "/f.npy --features", &out), 0) << out;
     const NpyArray f = read_npy_file(dir + "/f.npy");
     EXPECT_EQ(f.dtype, NpyDtype::kFloat32);
     ASSERT_EQ(f.shape, (std::vector<size_t>{30, 64}));
     // Unnormalised: dim 0 is the root height above the floor in MMM units (~540 for a standing body).
     EXPECT_GT(f.data[0], 300.0);
     EXPECT_LT(f.data[0], 800.0);
-    ASSERT_EQ(run("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/f2.npy --features", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/f2.npy --features", &out), 0) << out;
     EXPECT_EQ(read_npy_file(dir + "/f2.npy").shape, (std::vector<size_t>{2, 30, 64}));
 }
 
 TEST_F(CliExport, GltfKindsFromTheCommandLine) {
     std::string out;
-    ASSERT_EQ(run("--motion " + clip + " --export " + dir + "/a.glb", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --export " + dir + "/a.glb", &out), 0) << out;
     EXPECT_NE(out.find("FK error"), std::string::npos) << out;
-    ASSERT_EQ(run("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/b.gltf --exact --fps-out 24", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/b.gltf --exact --fps-out 24", &out), 0) << out;
     EXPECT_TRUE(fs::exists(dir + "/b.bin"));
     if (!validator_available()) GTEST_SKIP() << "skipped validation: run `cd tests/gltf_validator && npm ci`";
     expect_valid_gltf(dir + "/a.glb");
@@ -109,9 +100,9 @@ TEST_F(CliExport, GltfKindsFromTheCommandLine) {
 
 TEST_F(CliExport, BvhOnePerMotion) {
     std::string out;
-    ASSERT_EQ(run("--motion " + clip + " --export " + dir + "/one.bvh", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --export " + dir + "/one.bvh", &out), 0) << out;
     EXPECT_EQ(read_bvh(dir + "/one.bvh").frames, 30);
-    ASSERT_EQ(run("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/s.bvh --fps-out 30 --exact", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --motion " + clip2 + " --export " + dir + "/s.bvh --fps-out 30 --exact", &out), 0) << out;
     EXPECT_NE(out.find("exact mode"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(dir + "/s.bvh"));
     EXPECT_NEAR(read_bvh(dir + "/s_0.bvh").fps(), 30.0, 1e-3);

@@ -13,6 +13,7 @@
 #include "motion/bvh.h"
 #include "motion/file_io.h"
 #include "motion/npy.h"
+#include "tests/app/cli_support.h"
 #include "tests/test_support.h"
 
 namespace tv {
@@ -20,9 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = TEMOS_VIZ_BINARY;
-
-int run(const std::string& args, std::string* output) { return test::run_command(kBinary + " --headless " + args, output); }
+using test::kBinary;
+using test::run_headless;
 
 // Runs several invocations at once (each process start costs ~1.5 s of library loading, so the
 // bad-input cases would otherwise dominate the suite's time). Returns {exit code, output} each.
@@ -65,7 +65,7 @@ TEST_F(CliInfo, BandaiWalkDurationAndStature) {
         SCOPED_TRACE(clip);
         const std::string path = data + "/" + clip;
         std::string out;
-        ASSERT_EQ(run("--motion " + path + " --info", &out), 0) << out;
+        ASSERT_EQ(run_headless("--motion " + path + " --info", &out), 0) << out;
         std::printf("%s", out.c_str());
         const BvhMotion header = read_bvh(path);
         // "source frames: 195 at 30 fps = 6.500 s"
@@ -89,7 +89,7 @@ TEST_F(CliInfo, CmuClip) {
     const std::string data = test::shared_data_dir();
     TV_REQUIRE_DATA(data, "shared data (CMU fixtures)");
     std::string out;
-    ASSERT_EQ(run("--motion " + data + "/fixtures/cmu/131_02.bvh --info", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + data + "/fixtures/cmu/131_02.bvh --info", &out), 0) << out;
     EXPECT_NE(out.find("source frames: 1247 at 120 fps = 10.392 s"), std::string::npos) << out;
     const double stature = number_after(out, R"(stature:\s+([0-9.]+) m)");
     EXPECT_GE(stature, 1.4) << out;

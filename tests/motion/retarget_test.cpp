@@ -62,6 +62,25 @@ Orientation canonical_orientation(const Motion& m) {
     return o;
 }
 
+// The orientation both real skeletons must come out with: right hip and shoulder at +X, left at
+// -X, toes ahead (+Z) of the ankles.
+void expect_right_at_plus_x_facing_plus_z(const Orientation& o) {
+    EXPECT_GT(o.right_hip_x, 20.0);
+    EXPECT_LT(o.left_hip_x, -20.0);
+    EXPECT_GT(o.right_shoulder_x, 50.0);
+    EXPECT_LT(o.left_shoulder_x, -50.0);
+    EXPECT_GT(o.toes_ahead, 30.0);
+}
+
+// Median over frames of the root's height above the motion's soft-min floor.
+double median_root_height(const Motion& m) {
+    const double floor = soft_min_floor(m);
+    std::vector<double> h;
+    for (int t = 0; t < m.frames(); ++t) h.push_back(m.at(t, kRoot).y - floor);
+    std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
+    return h[h.size() / 2];
+}
+
 TEST(Retarget, PresetsAreDetectedFromJointNames) {
     const std::string b = bandai_clip("dataset-1_walk_normal_001.bvh");
     TV_REQUIRE_DATA(b, "Bandai Namco dataset 1");
@@ -146,22 +165,14 @@ TEST(Retarget, BandaiWalkIsScaledOrientedAndResampled) {
         ASSERT_NEAR(leg, kMmmReferenceLegLength, 0.01 * kMmmReferenceLegLength) << "frame " << t;
     }
     // Standing root height about 540 (the KIT feature mean is 543): median over the walk.
-    const double floor = soft_min_floor(m);
-    std::vector<double> h;
-    for (int t = 0; t < m.frames(); ++t) h.push_back(m.at(t, kRoot).y - floor);
-    std::nth_element(h.begin(), h.begin() + static_cast<long>(h.size() / 2), h.end());
-    const double root_height = h[h.size() / 2];
+    const double root_height = median_root_height(m);
     std::printf("Bandai walk: scale %.4f MMM units per cm, median root height %.1f units\n", report.scale, root_height);
     EXPECT_GT(root_height, 500.0);
     EXPECT_LT(root_height, 580.0);
 
     // Left/right and facing, in the features' canonical frame.
     const Orientation o = canonical_orientation(m);
-    EXPECT_GT(o.right_hip_x, 20.0);
-    EXPECT_LT(o.left_hip_x, -20.0);
-    EXPECT_GT(o.right_shoulder_x, 50.0);
-    EXPECT_LT(o.left_shoulder_x, -50.0);
-    EXPECT_GT(o.toes_ahead, 30.0);
+    expect_right_at_plus_x_facing_plus_z(o);
     // A forward walk: positive forward velocity (dim 63) as in the official statistics (+19.5).
     const Features f = motion_to_features(m);
     double vz = 0, vx = 0;
@@ -202,20 +213,13 @@ TEST(Retarget, CmuClipsAreScaledAndOriented) {
         EXPECT_NEAR(m.fps, 12.5f, 1e-6);
         EXPECT_EQ(m.provenance.source_frames, bvh.frames);
         const Orientation o = canonical_orientation(m);
-        EXPECT_GT(o.right_hip_x, 20.0);
-        EXPECT_LT(o.left_hip_x, -20.0);
-        EXPECT_GT(o.right_shoulder_x, 50.0);
-        EXPECT_LT(o.left_shoulder_x, -50.0);
-        EXPECT_GT(o.toes_ahead, 30.0);
+        expect_right_at_plus_x_facing_plus_z(o);
         // Root height above the floor: the MMM root is level with the hips.
-        const double floor = soft_min_floor(m);
-        std::vector<double> h;
-        for (int t = 0; t < m.frames(); ++t) h.push_back(m.at(t, kRoot).y - floor);
-        std::sort(h.begin(), h.end());
+        const double root_height = median_root_height(m);
         std::printf("%s: %d frames at 12.5 fps, scale %.3f, median root height %.1f\n", name, m.frames(), report.scale,
-                    h[h.size() / 2]);
-        EXPECT_GT(h[h.size() / 2], 450.0);
-        EXPECT_LT(h[h.size() / 2], 600.0);
+                    root_height);
+        EXPECT_GT(root_height, 450.0);
+        EXPECT_LT(root_height, 600.0);
     }
 }
 

@@ -68,18 +68,23 @@ Summary run(const std::vector<std::string>& files) {
     return s;
 }
 
-TEST(RoundTripReal, EveryBandaiNamco1Clip) {
-    const std::string dir = test::bandai_data_dir(1);
-    TV_REQUIRE_DATA(dir, "Bandai Namco dataset 1");
-    const std::vector<std::string> files = test::list_files(dir, ".bvh");
-    ASSERT_EQ(files.size(), 174u);
-    const Summary s = run(files);
-    std::printf("Bandai Namco 1: %d clips, %lld frames at 12.5 fps, max round-trip error %.3g MMM units (mm) in %s\n",
+// Prints a set's figures, records the worst error as a test property, and checks both bounds:
+// 0.01 units (mm) through float64 features, 1 unit through float32 ones.
+void report_and_check(const char* set, const Summary& s) {
+    std::printf("%s: %d clips, %lld frames at 12.5 fps, max round-trip error %.3g MMM units (mm) in %s\n", set,
                 s.clips, s.frames, s.worst, s.worst_clip.c_str());
     std::printf("  (through float32 features, as the network sees them: max %.3g units)\n", s.worst_float32);
     ::testing::Test::RecordProperty("max_error_mm", std::to_string(s.worst));
     EXPECT_LT(s.worst, 0.01);
     EXPECT_LT(s.worst_float32, 1.0);
+}
+
+TEST(RoundTripReal, EveryBandaiNamco1Clip) {
+    const std::string dir = test::bandai_data_dir(1);
+    TV_REQUIRE_DATA(dir, "Bandai Namco dataset 1");
+    const std::vector<std::string> files = test::list_files(dir, ".bvh");
+    ASSERT_EQ(files.size(), 174u);
+    report_and_check("Bandai Namco 1", run(files));
 }
 
 // The big set too, when scripts/prepare-data.sh 2 has unpacked it (2,902 clips, ~10 s).
@@ -88,25 +93,13 @@ TEST(RoundTripReal, EveryBandaiNamco2ClipWhenUnpacked) {
     TV_REQUIRE_DATA(dir, "Bandai Namco dataset 2 (scripts/prepare-data.sh 1 2)");
     const std::vector<std::string> files = test::list_files(dir, ".bvh");
     ASSERT_EQ(files.size(), 2902u);
-    const Summary s = run(files);
-    std::printf("Bandai Namco 2: %d clips, %lld frames at 12.5 fps, max round-trip error %.3g MMM units (mm) in %s\n",
-                s.clips, s.frames, s.worst, s.worst_clip.c_str());
-    std::printf("  (through float32 features, as the network sees them: max %.3g units)\n", s.worst_float32);
-    ::testing::Test::RecordProperty("max_error_mm", std::to_string(s.worst));
-    EXPECT_LT(s.worst, 0.01);
-    EXPECT_LT(s.worst_float32, 1.0);
+    report_and_check("Bandai Namco 2", run(files));
 }
 
 TEST(RoundTripReal, BothCmuClips) {
     const std::string data = test::shared_data_dir();
     TV_REQUIRE_DATA(data, "shared data (CMU fixtures)");
-    const Summary s = run({data + "/fixtures/cmu/131_02.bvh", data + "/fixtures/cmu/131_03.bvh"});
-    std::printf("CMU: %d clips, %lld frames at 12.5 fps, max round-trip error %.3g MMM units (mm) in %s\n", s.clips,
-                s.frames, s.worst, s.worst_clip.c_str());
-    std::printf("  (through float32 features, as the network sees them: max %.3g units)\n", s.worst_float32);
-    ::testing::Test::RecordProperty("max_error_mm", std::to_string(s.worst));
-    EXPECT_LT(s.worst, 0.01);
-    EXPECT_LT(s.worst_float32, 1.0);
+    report_and_check("CMU", run({data + "/fixtures/cmu/131_02.bvh", data + "/fixtures/cmu/131_03.bvh"}));
 }
 
 // Left/right on every clip: in the features' local heading frame (what the model sees) the right

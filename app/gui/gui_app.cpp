@@ -594,17 +594,28 @@ struct GuiApp::Impl {
         return c;
     }
 
+    // The endpoints' encodings already in the cache, copied for a worker job (the cache belongs to
+    // the UI thread).
+    struct CachedEndpoints {
+        std::optional<LatentDistribution> a, b;
+    };
+    CachedEndpoints cached_endpoints(const InterpEndpoint& a, const InterpEndpoint& b) const {
+        CachedEndpoints c;
+        if (const LatentDistribution* ca = interp_cache.find_encoding(a)) c.a = *ca;
+        if (const LatentDistribution* cb = interp_cache.find_encoding(b)) c.b = *cb;
+        return c;
+    }
+
     // Encodes whatever endpoint is not cached yet, on the worker. Returns the two distributions.
     static std::pair<LatentDistribution, LatentDistribution> endpoint_latents(
-        Temos& model, const InterpEndpoint& a, const InterpEndpoint& b, const LatentDistribution* ca,
-        const LatentDistribution* cb) {
+        Temos& model, const InterpEndpoint& a, const InterpEndpoint& b, const CachedEndpoints& cached) {
         auto encode = [&model](const InterpEndpoint& e) {
             LatentGaussian g;
             if (e.is_file) g = model.encode_motion(load_motion_file(e.value));
             else g = model.encode_text(e.value).latent;
             return LatentDistribution{g.mu, g.sigma};
         };
-        return {ca ? *ca : encode(a), cb ? *cb : encode(b)};
+        return {cached.a ? *cached.a : encode(a), cached.b ? *cached.b : encode(b)};
     }
 
     // The eps shared by both ends in the shared-eps mode: the model's own draw for the seed (the
@@ -655,17 +666,13 @@ struct GuiApp::Impl {
         }
         requested_alpha = alpha;
         const InterpEndpoint a = interp_a, b = interp_b;
-        const LatentDistribution* ca = interp_cache.find_encoding(a);
-        const LatentDistribution* cb = interp_cache.find_encoding(b);
-        std::optional<LatentDistribution> cached_a, cached_b;
-        if (ca) cached_a = *ca;
-        if (cb) cached_b = *cb;
+        const CachedEndpoints cached = cached_endpoints(a, b);
         auto holder = worker_model;
         submit("interp", format("interpolating at %.2f", alpha), [=](const JobContext&) {
             if (!*holder) throw std::runtime_error("no model loaded");
             Temos& model = **holder;
             const double t0 = now_seconds();
-            const auto ends = endpoint_latents(model, a, b, cached_a ? &*cached_a : nullptr, cached_b ? &*cached_b : nullptr);
+            const auto ends = endpoint_latents(model, a, b, cached);
             const LatentDistribution da = ends.first, db = ends.second;
             const Latent eps = choice.latent == InterpLatent::kSharedEps ? shared_eps(model, choice.seed) : Latent{};
             const Latent z = interpolate_between(da, db, alpha, choice.method, choice.latent, eps, choice.fact);
@@ -695,16 +702,12 @@ struct GuiApp::Impl {
         const InterpChoice choice = interp_choice();
         const int k = strip_steps;
         const InterpEndpoint a = interp_a, b = interp_b;
-        const LatentDistribution* ca = interp_cache.find_encoding(a);
-        const LatentDistribution* cb = interp_cache.find_encoding(b);
-        std::optional<LatentDistribution> cached_a, cached_b;
-        if (ca) cached_a = *ca;
-        if (cb) cached_b = *cb;
+        const CachedEndpoints cached = cached_endpoints(a, b);
         auto holder = worker_model;
         submit("interp", format("decoding a strip of %d", k), [=](const JobContext& ctx) {
             if (!*holder) throw std::runtime_error("no model loaded");
             Temos& model = **holder;
-            const auto ends = endpoint_latents(model, a, b, cached_a ? &*cached_a : nullptr, cached_b ? &*cached_b : nullptr);
+            const auto ends = endpoint_latents(model, a, b, cached);
             const LatentDistribution da = ends.first, db = ends.second;
             const Latent eps = choice.latent == InterpLatent::kSharedEps ? shared_eps(model, choice.seed) : Latent{};
             std::vector<Latent> zs;

@@ -39,17 +39,17 @@ void add_encoder_layers(std::vector<TensorSpec>& out, const std::string& prefix,
     }
 }
 
-void add_distilbert(std::vector<TensorSpec>& out, const std::string& prefix, const DistilBertArch& b) {
+void add_distilbert(std::vector<TensorSpec>& out, const std::string& prefix, const DistilBertConfig& b) {
     add(out, prefix + ".embeddings.word_embeddings.weight", {b.vocab_size, b.dim});
     add(out, prefix + ".embeddings.position_embeddings.weight", {b.max_positions, b.dim});
     add_norm(out, prefix + ".embeddings.LayerNorm", b.dim);
-    for (int64_t l = 0; l < b.layers; ++l) {
+    for (int64_t l = 0; l < b.num_layers; ++l) {
         const std::string p = prefix + ".transformer.layer." + std::to_string(l);
         for (const char* lin : {"q_lin", "k_lin", "v_lin", "out_lin"})
             add_linear(out, p + ".attention." + lin, b.dim, b.dim);
         add_norm(out, p + ".sa_layer_norm", b.dim);
-        add_linear(out, p + ".ffn.lin1", b.hidden, b.dim);
-        add_linear(out, p + ".ffn.lin2", b.dim, b.hidden);
+        add_linear(out, p + ".ffn.lin1", b.hidden_dim, b.dim);
+        add_linear(out, p + ".ffn.lin2", b.dim, b.hidden_dim);
         add_norm(out, p + ".output_layer_norm", b.dim);
     }
 }
@@ -88,13 +88,7 @@ TemosArch temos_arch_from_config(const BundleConfig& c) {
     if (c.text_encoder.kind == TextEncoderKind::kDistilBert) {
         const auto& d = c.text_encoder.distilbert;
         if (d.dim % d.num_heads != 0) fail("field 'text_encoder.distilbert.dim' must be a multiple of num_heads");
-        t.bert.vocab_size = d.vocab_size;
-        t.bert.dim = d.dim;
-        t.bert.layers = d.num_layers;
-        t.bert.heads = d.num_heads;
-        t.bert.hidden = d.hidden_dim;
-        t.bert.max_positions = d.max_positions;
-        t.bert.layer_norm_eps = d.layer_norm_eps;
+        t.bert = d;
         t.text_width = d.dim;
     } else {
         t.text_width = c.text_encoder.glove.dim;

@@ -14,17 +14,6 @@
 
 namespace tv {
 
-// DistilBERT (base, uncased) sizes. Only used by the "distilbert" text-encoder kind.
-struct DistilBertArch {
-    int64_t vocab_size = 30522;
-    int64_t dim = 768;
-    int64_t layers = 6;
-    int64_t heads = 12;
-    int64_t hidden = 3072;
-    int64_t max_positions = 512;
-    double layer_norm_eps = 1e-12;
-};
-
 // The TEMOS VAE around the text backbone. Defaults are the official kit-mmm-xyz model.
 struct TemosArch {
     int64_t latent_dim = 256;
@@ -43,7 +32,7 @@ struct TemosArch {
     // output that the TEMOS text head projects to latent_dim (768 for DistilBERT, 100 for GloVe).
     std::string text_kind = "distilbert";
     int64_t text_width = 768;
-    DistilBertArch bert;
+    DistilBertConfig bert;  // the bundle's DistilBERT sizes (model/bundle.h), for the "distilbert" kind
 };
 
 // The architecture a bundle's config.json describes (throws InputError for sizes the network

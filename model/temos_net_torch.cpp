@@ -185,14 +185,14 @@ DecoderStackImpl::DecoderStackImpl(const TemosArch& a) {
 
 // ---- DistilBERT -----------------------------------------------------------------------------
 
-DistilBertImpl::DistilBertImpl(const DistilBertArch& a) : arch_(a) {
+DistilBertImpl::DistilBertImpl(const DistilBertConfig& a) : arch_(a) {
     auto embeddings = register_module("embeddings", std::make_shared<torch::nn::Module>());
     word_ = embeddings->register_module("word_embeddings", torch::nn::Embedding(a.vocab_size, a.dim));
     position_ = embeddings->register_module("position_embeddings", torch::nn::Embedding(a.max_positions, a.dim));
     emb_norm_ = embeddings->register_module("LayerNorm", make_norm(a.dim, a.layer_norm_eps));
     auto transformer = register_module("transformer", std::make_shared<torch::nn::Module>());
     auto list = transformer->register_module("layer", torch::nn::ModuleList());
-    for (int64_t i = 0; i < a.layers; ++i) {
+    for (int64_t i = 0; i < a.num_layers; ++i) {
         auto block = std::make_shared<torch::nn::Module>();
         auto attention = block->register_module("attention", std::make_shared<torch::nn::Module>());
         Block b;
@@ -202,8 +202,8 @@ DistilBertImpl::DistilBertImpl(const DistilBertArch& a) : arch_(a) {
         b.out = attention->register_module("out_lin", make_linear(a.dim, a.dim));
         b.sa_norm = block->register_module("sa_layer_norm", make_norm(a.dim, a.layer_norm_eps));
         auto ffn = block->register_module("ffn", std::make_shared<torch::nn::Module>());
-        b.lin1 = ffn->register_module("lin1", make_linear(a.dim, a.hidden));
-        b.lin2 = ffn->register_module("lin2", make_linear(a.hidden, a.dim));
+        b.lin1 = ffn->register_module("lin1", make_linear(a.dim, a.hidden_dim));
+        b.lin2 = ffn->register_module("lin2", make_linear(a.hidden_dim, a.dim));
         b.out_norm = block->register_module("output_layer_norm", make_norm(a.dim, a.layer_norm_eps));
         list->push_back(block);
         blocks_.push_back(b);
@@ -221,7 +221,7 @@ void DistilBertImpl::set_bf16(bool on) {
 torch::Tensor DistilBertImpl::forward(const torch::Tensor& ids, const torch::Tensor& valid) {
     // Frozen backbone: no dropout, no gradients, whatever the parent's mode.
     torch::NoGradGuard no_grad;
-    const int64_t B = ids.size(0), L = ids.size(1), H = arch_.heads, hd = arch_.dim / arch_.heads;
+    const int64_t B = ids.size(0), L = ids.size(1), H = arch_.num_heads, hd = arch_.dim / arch_.num_heads;
     TORCH_CHECK(L <= arch_.max_positions, "DistilBERT accepts at most ", arch_.max_positions, " tokens");
     auto positions = torch::arange(L, ids.options().dtype(torch::kInt64));
     auto x = emb_norm_(word_(ids) + position_(positions).unsqueeze(0));

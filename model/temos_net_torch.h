@@ -118,7 +118,7 @@ public:
 // DistilBERT base: embeddings + 6 post-norm blocks; names as in the checkpoint under text_model.
 class DistilBertImpl : public TextBackboneImpl {
 public:
-    explicit DistilBertImpl(const DistilBertArch& arch);
+    explicit DistilBertImpl(const DistilBertConfig& arch);
     torch::Tensor forward(const torch::Tensor& ids, const torch::Tensor& valid) override;
     int64_t width() const override { return arch_.dim; }
     void set_bf16(bool on) override;
@@ -129,7 +129,7 @@ private:
         torch::nn::Linear q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, lin1{nullptr}, lin2{nullptr};
         torch::nn::LayerNorm sa_norm{nullptr}, out_norm{nullptr};
     };
-    DistilBertArch arch_;
+    DistilBertConfig arch_;
     torch::nn::Embedding word_{nullptr}, position_{nullptr};
     torch::nn::LayerNorm emb_norm_{nullptr};
     std::vector<Block> blocks_;

@@ -37,9 +37,9 @@ TemosArch tiny_arch() {
     a.text_width = 12;
     a.bert.vocab_size = 12;
     a.bert.dim = 12;
-    a.bert.layers = 1;
-    a.bert.heads = 2;
-    a.bert.hidden = 24;
+    a.bert.num_layers = 1;
+    a.bert.num_heads = 2;
+    a.bert.hidden_dim = 24;
     a.bert.max_positions = 32;
     return a;
 }

@@ -68,8 +68,12 @@ Scene build_scene(const std::vector<Motion>& motions, const CliParams& params) {
     for (const Motion& m : motions) {
         scene.motions.push_back(prepare_scene_motion(m));
         SceneMotion& s = scene.motions.back();
-        // A generated motion is named by its prompt; files by their stem.
-        if (!m.provenance.text.empty()) s.label = m.provenance.text;
+        // A generated motion is named by its prompt, files by their stem. Samples that share a
+        // prompt keep their own short label ("#1", "#2", ...): several copies of one long
+        // sentence above neighbouring bodies would only overprint each other.
+        const auto same_text = [&](const Motion& o) { return o.provenance.text == m.provenance.text; };
+        const bool shared = std::count_if(motions.begin(), motions.end(), same_text) > 1;
+        if (!m.provenance.text.empty() && !shared) s.label = m.provenance.text;
     }
     // Several files from one data set share a long prefix ("dataset-1_walk_..."): drop it, up to a
     // '_' or '-' boundary, so the labels say what differs.

@@ -394,7 +394,7 @@ struct SceneRenderer::Impl {
         }
 
         // Labels above the heads (at the last shown pose), in pixels; a label that would overlap
-        // one already placed moves up a line.
+        // one already placed moves up a line (down, when it is already at the top of the image).
         if (scene.options.labels) {
             const float scale = std::max(1.0f, std::floor(height / 270.0f + 0.5f));
             std::vector<glm::vec4> placed;  // x0, y0, x1, y1
@@ -415,12 +415,14 @@ struct SceneRenderer::Impl {
                 // Kept inside the image.
                 const float x = std::clamp(sx - 0.5f * w, 4.0f * scale, std::max(4.0f * scale, width - w - 4.0f * scale));
                 float y = std::clamp(sy - 8.0f * scale, 4.0f * scale, height - 12.0f * scale);
+                float step = -line;  // up a line; down instead once the top edge is reached
                 for (int attempt = 0; attempt < 8; ++attempt) {
                     bool overlaps = false;
                     for (const glm::vec4& r : placed)
                         overlaps = overlaps || (x < r.z && x + w > r.x && y < r.w && y + line > r.y);
-                    if (!overlaps || y - line < 0.0f) break;
-                    y -= line;
+                    if (!overlaps) break;
+                    if (y + step < 0.0f) step = line;
+                    y += step;
                 }
                 placed.emplace_back(x - 2.0f * scale, y, x + w + 2.0f * scale, y + line);
                 append_text(labels, text, std::floor(x), std::floor(y), scale, glm::vec4(color, 1.0f));

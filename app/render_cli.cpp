@@ -9,21 +9,24 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
-#include <ctime>
-#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/commands.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/npy.h"
 #include "renderer/headless_renderer.h"
 #include "renderer/scene.h"
+#include "renderer/synthetic_motion.h"
 
 namespace tv {
 namespace {
@@ -236,10 +239,6 @@ void render_motions(const std::vector<Motion>& motions, const CliParams& params)
 }  // namespace tv
 
 // --bench-render ----------------------------------------------------------------------------------
-#include <algorithm>
-
-#include "motion/npy.h"
-#include "renderer/synthetic_motion.h"
 
 namespace tv {
 namespace {

@@ -20,6 +20,9 @@
 namespace tv {
 namespace {
 
+constexpr int kRecogniserThreads = 1;
+constexpr uint64_t kFirstRecogniserSeed = 7;
+
 // Deterministic per-clip generator: the same clip gets the same sentences for a seed, whatever the
 // --limit or the order.
 std::mt19937_64 clip_rng(long long seed, const std::string& name, uint64_t salt) {
@@ -78,6 +81,49 @@ std::string render_table(const EvalReport& r, const std::string& header, bool ma
                       fmt(row.ape.mean_global).c_str(), fmt(row.ave.root).c_str(), fmt(row.ave.traj).c_str(),
                       fmt(row.ave.mean_local).c_str(), fmt(row.ave.mean_global).c_str(), fmt(row.foot_skating).c_str(),
                       fmt(row.accuracy).c_str(), fmt(row.diversity).c_str());
+        s << line;
+    }
+    return s.str();
+}
+
+std::vector<ContentAccuracy> per_content_accuracy(const std::vector<std::string>& contents,
+                                                  const std::vector<double>& real_ok, const std::vector<double>& gen_ok,
+                                                  const std::vector<double>& held_ok) {
+    std::map<std::string, ContentAccuracy> by_label;
+    for (size_t i = 0; i < contents.size(); ++i) {
+        ContentAccuracy& a = by_label[contents[i]];
+        a.content = contents[i];
+        a.clips += 1;
+        a.real += real_ok[i];
+        a.test_sentences += gen_ok[i];
+        a.held_out += held_ok[i];
+    }
+    std::vector<ContentAccuracy> out;
+    for (auto& [label, a] : by_label) {
+        a.real /= a.clips;
+        a.test_sentences /= a.clips;
+        a.held_out /= a.clips;
+        out.push_back(a);
+    }
+    return out;
+}
+
+// Which contents the model gets right: the recogniser's accuracy per content label.
+std::string render_per_content(const std::vector<ContentAccuracy>& rows, bool markdown) {
+    std::ostringstream s;
+    char line[256];
+    if (markdown) {
+        s << "| content | clips | real | test sentences | held-out phrasings |\n|---|---|---|---|---|\n";
+        for (const auto& a : rows)
+            s << "| " << a.content << " | " << a.clips << " | " << fmt(a.real, 2) << " | " << fmt(a.test_sentences, 2)
+              << " | " << fmt(a.held_out, 2) << " |\n";
+        return s.str();
+    }
+    s << "action accuracy per content label (real / test sentences / held-out phrasings):\n";
+    for (size_t i = 0; i < rows.size(); ++i) {
+        const auto& a = rows[i];
+        std::snprintf(line, sizeof line, "  %-20s %3d clips %5.2f %5.2f %5.2f%s", a.content.c_str(), a.clips, a.real,
+                      a.test_sentences, a.held_out, i % 2 == 1 || i + 1 == rows.size() ? "\n" : "   ");
         s << line;
     }
     return s.str();
@@ -164,25 +210,52 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         return mean_of(v);
     };
 
-    log("eval: training the action recogniser on the train split");
-    RecognizerOptions ro;
-    ro.threads = o.threads;
-    const ActionRecognizer rec = ActionRecognizer::train(ds, ro, log);
-    const auto accuracy = [&](const std::vector<Motion>& m) {
+    // Several recognisers with different seeds, each trained with a fixed thread count: one small
+    // classifier's accuracy on generated (out-of-distribution) motions swings by several points with
+    // its seed or --threads, more than the differences between models this table should show.
+    std::vector<ActionRecognizer> recognisers;
+    double recogniser_seconds = 0;
+    for (int k = 0; k < o.recognisers; ++k) {
+        log("eval: training action recogniser " + std::to_string(k + 1) + "/" + std::to_string(o.recognisers) +
+            " on the train split");
+        RecognizerOptions ro;
+        ro.threads = kRecogniserThreads;
+        ro.seed = kFirstRecogniserSeed + static_cast<uint64_t>(k);
+        recognisers.push_back(ActionRecognizer::train(ds, ro, log));
+        recogniser_seconds += recognisers.back().train_seconds();
+    }
+    // Per clip: the fraction of recognisers that give the clip's content label; and, per recogniser,
+    // its accuracy (for the spread).
+    std::vector<double> last_spread;
+    const auto recognised = [&](const std::vector<Motion>& m) {
         std::vector<Features> feats;
         feats.reserve(m.size());
         for (const auto& x : m) feats.push_back(motion_to_features(x));
         std::vector<const Features*> ptr;
         for (const auto& f : feats) ptr.push_back(&f);
-        const auto pred = rec.classify(ptr);
-        int ok = 0;
-        for (size_t i = 0; i < pred.size(); ++i) ok += pred[i] == rec.label_index(contents[i]);
-        return static_cast<double>(ok) / pred.size();
+        std::vector<double> ok(m.size(), 0.0);
+        last_spread.clear();
+        for (const auto& rec : recognisers) {
+            const auto pred = rec.classify(ptr);
+            int hits = 0;
+            for (size_t i = 0; i < pred.size(); ++i) {
+                const bool hit = pred[i] == rec.label_index(contents[i]);
+                ok[i] += hit ? 1.0 / recognisers.size() : 0.0;
+                hits += hit;
+            }
+            last_spread.push_back(static_cast<double>(hits) / pred.size());
+        }
+        return ok;
+    };
+    const auto accuracy = [&](const std::vector<Motion>& m) { return mean_of(recognised(m)); };
+    const auto spread = [&]() {
+        const auto [lo, hi] = std::minmax_element(last_spread.begin(), last_spread.end());
+        return std::make_pair(*lo, *hi);
     };
 
     EvalReport r;
     r.clips = static_cast<int>(clips.size());
-    r.recogniser_train_seconds = rec.train_seconds();
+    r.recogniser_train_seconds = recogniser_seconds;
     const auto add_row = [&](const std::string& name, const MotionMetrics& m, double skate, double acc, double div) {
         EvalRow row;
         row.name = name;
@@ -193,7 +266,8 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         row.diversity = div;
         r.rows.push_back(row);
     };
-    r.real_accuracy = accuracy(gt);
+    const std::vector<double> real_ok = recognised(gt);
+    r.real_accuracy = mean_of(real_ok);
     r.real_foot_skating = skating(gt);
     add_row("real motions (ground truth)", compute_metrics(pairs_of(gt)), r.real_foot_skating, r.real_accuracy, -1);
 
@@ -219,7 +293,12 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         worst.push_back(samples[i][multi.worst_index[i]]);
         for (const auto& m : samples[i]) all_samples_flat.push_back(m);
     }
-    const double gen_acc = accuracy(gen1), held_acc = accuracy(held);
+    const std::vector<double> gen_ok = recognised(gen1);
+    const auto gen_spread = spread();
+    const std::vector<double> held_ok = recognised(held);
+    const auto held_spread = spread();
+    r.per_content = per_content_accuracy(contents, real_ok, gen_ok, held_ok);
+    const double gen_acc = mean_of(gen_ok), held_acc = mean_of(held_ok);
     const std::string n = std::to_string(N);
     add_row("TEMOS, test sentences, 1 sample", compute_metrics(pairs_of(gen1)), skating(gen1), gen_acc,
             N >= 2 ? mean_of(div) : -1);
@@ -252,12 +331,17 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     std::snprintf(line, sizeof line,
                   "notes: metres (MMM units / 1000), compared at 12.5 fps over the ground-truth length; diversity = mean "
                   "pairwise distance of the %d samples of a text (baseline row: %d random same-label motions); action "
-                  "accuracy by a 1-D conv recogniser trained on real train motions (%.0f s); %.0f s in total\n",
-                  N, N, rec.train_seconds(),
+                  "accuracy = mean of %d 1-D conv recognisers (seeds %d..%d) trained on real train motions (%.0f s), "
+                  "their range: test sentences %.3f..%.3f, held-out %.3f..%.3f; %.0f s in total\n",
+                  N, N, o.recognisers, static_cast<int>(kFirstRecogniserSeed),
+                  static_cast<int>(kFirstRecogniserSeed) + o.recognisers - 1, recogniser_seconds, gen_spread.first,
+                  gen_spread.second, held_spread.first, held_spread.second,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     checks << line;
-    r.table = render_table(r, header.str(), false) + checks.str();
-    if (!o.markdown.empty()) write_file_atomically(o.markdown, render_table(r, header.str(), true) + "\n" + checks.str());
+    r.table = render_table(r, header.str(), false) + checks.str() + render_per_content(r.per_content, false);
+    if (!o.markdown.empty())
+        write_file_atomically(o.markdown, render_table(r, header.str(), true) + "\n" + checks.str() + "\n" +
+                                              render_per_content(r.per_content, true));
     return r;
 }
 

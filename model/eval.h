@@ -20,11 +20,14 @@
 //   - semantic correctness: the action recogniser (model/recognizer.h), trained on the TRAIN split's
 //     real motions (and mirrors), classifies the content label; its accuracy on the real motions of
 //     the split, on motions generated from the test sentences and from the held-out phrasings, and
-//     on the baselines.
+//     on the baselines; the same three accuracies per content label. The accuracy is the mean over
+//     several recognisers (seeds 7, 8, ...), each trained on one thread whatever --threads says, so
+//     that the table does not depend on --threads and one classifier's luck.
 #pragma once
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "model/dataset.h"
 #include "motion/metrics.h"
@@ -40,6 +43,7 @@ struct EvalOptions {
     long long seed = 0;
     int threads = 2;
     int limit = 0;           // 0: every clip of the split
+    int recognisers = 5;     // action recognisers averaged for the accuracy column
     std::string markdown;    // also write the table here ("" : no)
     std::string command_line;
 };
@@ -53,8 +57,16 @@ struct EvalRow {
     double diversity = -1;   // -1: not applicable
 };
 
+// The recogniser's accuracy for the clips of one content label.
+struct ContentAccuracy {
+    std::string content;
+    int clips = 0;
+    double real = 0, test_sentences = 0, held_out = 0;
+};
+
 struct EvalReport {
     std::vector<EvalRow> rows;
+    std::vector<ContentAccuracy> per_content;  // sorted by label
     double real_accuracy = 0;
     double real_foot_skating = 0;
     double recogniser_train_seconds = 0;

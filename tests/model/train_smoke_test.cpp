@@ -62,12 +62,14 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
 
     // The evaluation runs on it and prints the table.
     ASSERT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " eval --model " + out + " --data " + folder +
-                                    " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 1",
+                                    " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 1 --recognisers 2",
                                 &log),
               0)
         << log;
     EXPECT_NE(log.find("baseline: static mean pose"), std::string::npos) << log;
     EXPECT_NE(log.find("held-out phrasings"), std::string::npos) << log;
+    EXPECT_NE(log.find("mean of 2 1-D conv recognisers (seeds 7..8)"), std::string::npos) << log;
+    EXPECT_NE(log.find("action accuracy per content label"), std::string::npos) << log;
 }
 
 TEST(TrainSmoke, BadFlagsExitWithTwo) {

@@ -296,4 +296,14 @@ std::vector<std::string> split_words(const std::string& text) {
     return words;
 }
 
+std::vector<int> drop_words(const std::vector<int>& ids, double p, std::mt19937_64& rng) {
+    if (p <= 0 || ids.size() < 2) return ids;
+    std::bernoulli_distribution keep(1.0 - p);
+    std::vector<int> kept;
+    for (int id : ids)
+        if (keep(rng)) kept.push_back(id);
+    if (kept.empty()) kept.push_back(ids[std::uniform_int_distribution<size_t>(0, ids.size() - 1)(rng)]);
+    return kept;
+}
+
 }  // namespace tv

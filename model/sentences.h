@@ -59,4 +59,8 @@ std::vector<std::string> sentence_vocabulary();
 // apostrophes) separates words and is dropped. The word splitter of the GloVe text-encoder kind.
 std::vector<std::string> split_words(const std::string& text);
 
+// Word dropout for training (TrainOptions::word_dropout): each word id is dropped with probability p;
+// the kept ones stay in order, and one random word survives when all would be dropped.
+std::vector<int> drop_words(const std::vector<int>& ids, double p, std::mt19937_64& rng);
+
 }  // namespace tv

@@ -74,6 +74,7 @@ void check_options(const TrainOptions& o) {
     if (o.max_minutes < 0 || !std::isfinite(o.max_minutes)) throw InputError("--max-minutes: expected >= 0");
     if (o.threads < 1 || o.threads > 256) throw InputError("--threads: expected 1..256");
     if (!(o.lr > 0)) throw InputError("--lr: expected > 0");
+    if (!(o.word_dropout >= 0 && o.word_dropout < 1)) throw InputError("--word-dropout: expected 0 <= P < 1");
 }
 
 // One clip of a batch, as the loop sees it.
@@ -430,8 +431,9 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
                 const DatasetClip& c = ds.clips[i];
                 const bool mirror = (rng() & 1) != 0;
                 const std::string content = mirror ? mirror_content(c.content) : c.content;
-                samples.push_back({mirror ? &c.mirrored : &c.features,
-                                   encode_ids(table, random_sentence(content, c.style, PhrasingSet::kTrain, rng))});
+                const std::vector<int> ids =
+                    encode_ids(table, random_sentence(content, c.style, PhrasingSet::kTrain, rng));
+                samples.push_back({mirror ? &c.mirrored : &c.features, drop_words(ids, o.word_dropout, rng)});
             }
             const Batch batch = make_batch(samples, ds.stats, table_tensor);
             const Losses l = compute_losses(*model, batch, o);

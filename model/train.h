@@ -50,6 +50,10 @@ struct TrainOptions {
     double weight_decay = 0.01;
     double kl_weight = 1e-5;
     double latent_weight = 1e-5;
+    // Not in the paper: each word of a training sentence is dropped with this probability (at least
+    // one word is kept), so that the model cannot lean on one word ("ahead") and ignore the verb;
+    // it makes unseen phrasings work better. Validation sentences are never cut.
+    double word_dropout = 0.0;
     int threads = 1;         // torch intra-op threads
     int vocab_rank = 30000;  // most frequent GloVe words kept in the bundle
     bool float16_weights = true;  // bundle weights stored as F16 (half the size; checked to load)

@@ -115,5 +115,30 @@ TEST(Sentences, VocabularyIsLowerCaseWords) {
     EXPECT_TRUE(std::binary_search(v.begin(), v.end(), "strolls"));  // held-out words are kept too
 }
 
+TEST(Sentences, WordDropoutKeepsOrderAndNeverEmpties) {
+    std::mt19937_64 rng(5);
+    const std::vector<int> ids = {10, 11, 12, 13, 14, 15, 16, 17};
+    EXPECT_EQ(drop_words(ids, 0.0, rng), ids);
+    EXPECT_EQ(drop_words({7}, 0.9, rng), std::vector<int>{7});  // a one-word text is never cut
+    long long kept = 0;
+    const int trials = 4000;
+    for (int i = 0; i < trials; ++i) {
+        const auto out = drop_words(ids, 0.25, rng);
+        ASSERT_FALSE(out.empty());
+        EXPECT_TRUE(std::is_sorted(out.begin(), out.end()));  // order kept
+        EXPECT_TRUE(std::includes(ids.begin(), ids.end(), out.begin(), out.end()));
+        kept += static_cast<long long>(out.size());
+    }
+    EXPECT_NEAR(static_cast<double>(kept) / (trials * ids.size()), 0.75, 0.02);
+    // At p = 0.9 almost every text would be emptied: one word survives, chosen at random.
+    std::set<int> survivors;
+    for (int i = 0; i < 2000; ++i) {
+        const auto out = drop_words(ids, 0.9, rng);
+        ASSERT_FALSE(out.empty());
+        if (out.size() == 1) survivors.insert(out[0]);
+    }
+    EXPECT_EQ(survivors.size(), ids.size());
+}
+
 }  // namespace
 }  // namespace tv

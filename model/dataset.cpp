@@ -174,6 +174,20 @@ std::vector<int> MotionDataset::split_indices(Split split) const {
     return out;
 }
 
+std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::vector<int>& clips, int min_per_content,
+                                          std::mt19937_64& rng) {
+    std::vector<int> out = clips;
+    if (min_per_content <= 0) return out;
+    std::map<std::string, std::vector<int>> by_content;
+    for (int i : clips) by_content[ds.clips[i].content].push_back(i);
+    for (auto& [content, members] : by_content) {
+        std::shuffle(members.begin(), members.end(), rng);
+        for (size_t k = members.size(); k < static_cast<size_t>(min_per_content); ++k)
+            out.push_back(members[k % members.size()]);
+    }
+    return out;
+}
+
 long long MotionDataset::total_frames(Split split) const {
     long long n = 0;
     for (const auto& c : clips)

@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,14 @@ struct MotionDataset {
     std::vector<int> split_indices(Split split) const;
     long long total_frames(Split split) const;
 };
+
+// One epoch's clip list with the rare contents repeated: every content label with fewer than
+// `min_per_content` of `clips` gets extra entries (its clips again, cycling through a shuffled copy)
+// up to that count; other clips appear once. min_per_content <= 0 returns `clips`. The length does
+// not depend on `rng`. Not in the paper: Bandai dataset 1's contents have ~12 training clips each
+// against ~240 for dataset 2's, and were not learnt without it.
+std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::vector<int>& clips, int min_per_content,
+                                          std::mt19937_64& rng);
 
 // The split of one group under the rule above, given its rank within its (dataset, content).
 Split split_for_rank(int rank);

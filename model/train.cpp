@@ -75,6 +75,7 @@ void check_options(const TrainOptions& o) {
     if (o.threads < 1 || o.threads > 256) throw InputError("--threads: expected 1..256");
     if (!(o.lr > 0)) throw InputError("--lr: expected > 0");
     if (!(o.word_dropout >= 0 && o.word_dropout < 1)) throw InputError("--word-dropout: expected 0 <= P < 1");
+    if (o.min_clips_per_content < 0) throw InputError("--min-clips-per-content: expected >= 0");
 }
 
 // One clip of a batch, as the loop sees it.
@@ -369,7 +370,9 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
 
     const bool tty = isatty(2);
     const double budget = o.max_minutes > 0 ? o.max_minutes * 60.0 : 1e300;
-    const int batches_per_epoch = static_cast<int>((train_clips.size() + o.batch - 1) / o.batch);
+    std::mt19937_64 size_rng(0);
+    const size_t epoch_clips = oversample_rare_contents(ds, train_clips, o.min_clips_per_content, size_rng).size();
+    const int batches_per_epoch = static_cast<int>((epoch_clips + o.batch - 1) / o.batch);
     TrainResult result;
     result.parameters = n_params;
     const auto session_start = Clock::now();
@@ -418,7 +421,8 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
     for (; epoch <= o.epochs && !result.stopped_by_time; ++epoch) {
         model->train();
         std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<uint64_t>(epoch));
-        const auto batches = epoch_batches(train_clips, ds, o.batch, rng);
+        const auto batches =
+            epoch_batches(oversample_rare_contents(ds, train_clips, o.min_clips_per_content, rng), ds, o.batch, rng);
         double sum_total = 0, sum_rt = 0, sum_rm = 0, sum_kl = 0, sum_lat = 0;
         int nb = 0;
         for (const auto& bidx : batches) {

@@ -54,6 +54,9 @@ struct TrainOptions {
     // one word is kept), so that the model cannot lean on one word ("ahead") and ignore the verb;
     // it makes unseen phrasings work better. Validation sentences are never cut.
     double word_dropout = 0.0;
+    // Not in the paper: each epoch repeats the clips of rare contents up to this many per content
+    // (tv::oversample_rare_contents); 0 = every clip once per epoch.
+    int min_clips_per_content = 0;
     int threads = 1;         // torch intra-op threads
     int vocab_rank = 30000;  // most frequent GloVe words kept in the bundle
     bool float16_weights = true;  // bundle weights stored as F16 (half the size; checked to load)

@@ -40,6 +40,39 @@ TEST(Dataset, SplitRuleIsEightyTenTen) {
     EXPECT_EQ(split_hash64("a"), (1469598103934665603ULL ^ 'a') * 1099511628211ULL);
 }
 
+TEST(Dataset, OversamplingRaisesRareContentsOnly) {
+    MotionDataset ds;
+    const auto add = [&](const std::string& content, int n) {
+        for (int k = 0; k < n; ++k) {
+            DatasetClip c;
+            c.name = content + std::to_string(k);
+            c.content = content;
+            ds.clips.push_back(c);
+        }
+    };
+    add("walk", 40);
+    add("bow", 3);
+    add("kick", 12);
+    std::vector<int> all(ds.clips.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    std::mt19937_64 rng(3);
+    EXPECT_EQ(oversample_rare_contents(ds, all, 0, rng), all);
+    const auto out = oversample_rare_contents(ds, all, 20, rng);
+    std::map<std::string, int> count;
+    std::map<int, int> times;
+    for (int i : out) {
+        count[ds.clips[i].content] += 1;
+        times[i] += 1;
+    }
+    EXPECT_EQ(count["walk"], 40);  // above the minimum: each clip once
+    EXPECT_EQ(count["bow"], 20);
+    EXPECT_EQ(count["kick"], 20);
+    for (int i = 40; i < 43; ++i) EXPECT_GE(times[i], 6) << "every bow clip is repeated about evenly";
+    for (int i = 40; i < 43; ++i) EXPECT_LE(times[i], 7);
+    std::mt19937_64 other(99);
+    EXPECT_EQ(oversample_rare_contents(ds, all, 20, other).size(), out.size());  // length independent of the rng
+}
+
 TEST(Dataset, ParseSplitNamesTheFlag) {
     EXPECT_EQ(parse_split("val"), Split::kVal);
     try {

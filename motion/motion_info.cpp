@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -13,22 +11,13 @@
 #include "motion/display_transform.h"
 #include "motion/features.h"
 #include "motion/foot_contact.h"
+#include "motion/format.h"
 
 namespace tv {
 namespace {
 
 constexpr double kMmmBunAboveFootJoints = 784.0;  // MMM reference: BUN 804, lowest foot joint 20
 constexpr double kMmmStature = 1000.0;
-
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* fmt, ...) {
-    char buffer[512];
-    va_list args;
-    va_start(args, fmt);
-    std::vsnprintf(buffer, sizeof buffer, fmt, args);
-    va_end(args);
-    return buffer;
-}
 
 void line(std::string& out, const char* key, const std::string& value) {
     out += format("  %-14s %s\n", key, value.c_str());

@@ -21,7 +21,6 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
-#include <cstdarg>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -55,6 +54,7 @@
 #include "model/temos.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/format.h"
 #include "motion/import.h"
 #include "renderer/scene_renderer.h"
 
@@ -78,16 +78,6 @@ double now_seconds() {
 bool key_pressed(ImGuiKey key, bool repeat = true) { return ImGui::IsKeyPressed(ImGui::GetKeyIndex(key), repeat); }
 
 ImVec4 to_imvec(const glm::vec3& c, float a = 1.0f) { return ImVec4(c.r, c.g, c.b, a); }
-
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char* fmt, ...) {
-    char buf[512];
-    va_list args;
-    va_start(args, fmt);
-    std::vsnprintf(buf, sizeof buf, fmt, args);
-    va_end(args);
-    return buf;
-}
 
 // Lower-case words of a prompt for the highlight line. GloVe bundles split exactly like this; for
 // DistilBERT the split only places the highlight, the tokenizer reports the unknown words.

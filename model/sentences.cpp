@@ -151,21 +151,24 @@ bool is_word_byte(unsigned char c) {
 
 }  // namespace
 
+namespace {
+
+template <class Table>
+std::vector<std::string> labels_of(const Table& table) {
+    std::vector<std::string> out;
+    for (const auto& [label, _] : table) out.push_back(label);
+    return out;
+}
+
+}  // namespace
+
 const std::vector<std::string>& known_contents() {
-    static const std::vector<std::string> v = [] {
-        std::vector<std::string> out;
-        for (const auto& [k, _] : content_table()) out.push_back(k);
-        return out;
-    }();
+    static const std::vector<std::string> v = labels_of(content_table());
     return v;
 }
 
 const std::vector<std::string>& known_styles() {
-    static const std::vector<std::string> v = [] {
-        std::vector<std::string> out;
-        for (const auto& [k, _] : style_table()) out.push_back(k);
-        return out;
-    }();
+    static const std::vector<std::string> v = labels_of(style_table());
     return v;
 }
 

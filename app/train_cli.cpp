@@ -94,15 +94,13 @@ void log_line(const std::string& s) {
 // --bench: the same training step in C++ and in PyTorch eager, as a ratio.
 int run_train_bench(const TrainOptions& o) {
     StepBenchmark b;
-    b.layers = o.layers;
-    b.latent = o.latent;
-    b.ff = o.ff;
-    b.heads = o.heads;
+    b.arch = o.arch;
     b.batch = o.batch;
     b.threads = o.threads;
     std::printf("bench_train: layers %d, latent %d, ff %d, heads %d, batch %d x %d frames, %d words, %d thread(s), "
                 "%d timed steps after %d warm-up\n",
-                b.layers, b.latent, b.ff, b.heads, b.batch, b.frames, b.words, b.threads, b.steps, b.warmup);
+                b.arch.layers, b.arch.latent, b.arch.ff, b.arch.heads, b.batch, b.frames, b.words, b.threads, b.steps,
+                b.warmup);
     std::fflush(stdout);
     const double cpp = benchmark_train_step(b);
     std::printf("  C++ LibTorch   %.4f s/step\n", cpp);
@@ -113,8 +111,8 @@ int run_train_bench(const TrainOptions& o) {
     std::snprintf(cmd, sizeof cmd,
                   "/usr/bin/python3 '%s' --layers %d --latent %d --ff %d --heads %d --batch %d --frames %d --words %d "
                   "--threads %d --warmup %d --steps %d",
-                  script.c_str(), b.layers, b.latent, b.ff, b.heads, b.batch, b.frames, b.words, b.threads, b.warmup,
-                  b.steps);
+                  script.c_str(), b.arch.layers, b.arch.latent, b.arch.ff, b.arch.heads, b.batch, b.frames, b.words,
+                  b.threads, b.warmup, b.steps);
     FILE* pipe = popen(cmd, "r");
     std::string out;
     if (pipe) {
@@ -163,16 +161,16 @@ int run_train(const std::vector<std::string>& args) {
         } else if (a == "--quick") {
             o.quick = true;
         } else if (a == "--layers") {
-            o.layers = static_cast<int>(r.integer(a, 1, 24));
+            o.arch.layers = static_cast<int>(r.integer(a, 1, 24));
             arch_given = true;
         } else if (a == "--latent") {
-            o.latent = static_cast<int>(r.integer(a, 8, 2048));
+            o.arch.latent = static_cast<int>(r.integer(a, 8, 2048));
             arch_given = true;
         } else if (a == "--ff") {
-            o.ff = static_cast<int>(r.integer(a, 8, 16384));
+            o.arch.ff = static_cast<int>(r.integer(a, 8, 16384));
             arch_given = true;
         } else if (a == "--heads") {
-            o.heads = static_cast<int>(r.integer(a, 1, 64));
+            o.arch.heads = static_cast<int>(r.integer(a, 1, 64));
             arch_given = true;
         } else if (a == "--batch") {
             o.batch = static_cast<int>(r.integer(a, 1, 4096));
@@ -203,10 +201,7 @@ int run_train(const std::vector<std::string>& args) {
         TrainOptions q = o;
         apply_quick_settings(q, max_minutes_given);
         if (!arch_given) {
-            o.layers = q.layers;
-            o.latent = q.latent;
-            o.ff = q.ff;
-            o.heads = q.heads;
+            o.arch = q.arch;
         }
         o.vocab_rank = q.vocab_rank;
         o.max_minutes = q.max_minutes;

@@ -52,10 +52,10 @@ std::string format_duration(double s) {
 
 TemosArch make_arch(const TrainOptions& o) {
     TemosArch a;
-    a.latent_dim = o.latent;
-    a.ff_size = o.ff;
-    a.num_layers = o.layers;
-    a.num_heads = o.heads;
+    a.latent_dim = o.arch.latent;
+    a.ff_size = o.arch.ff;
+    a.num_layers = o.arch.layers;
+    a.num_heads = o.arch.heads;
     a.dropout = o.dropout;
     a.text_kind = "glove";
     a.text_width = kGloveDim;
@@ -65,10 +65,10 @@ TemosArch make_arch(const TrainOptions& o) {
 void check_options(const TrainOptions& o) {
     if (o.out.empty()) throw InputError("--out: required (the bundle directory to write)");
     if (o.data.empty()) throw InputError("--data: required (a Bandai-Namco-Research-Motiondataset folder)");
-    if (o.layers < 1 || o.layers > 24) throw InputError("--layers: expected 1..24");
-    if (o.latent < 8 || o.latent > 2048) throw InputError("--latent: expected 8..2048");
-    if (o.heads < 1 || o.latent % o.heads != 0) throw InputError("--heads: must divide --latent");
-    if (o.ff < 8) throw InputError("--ff: expected at least 8");
+    if (o.arch.layers < 1 || o.arch.layers > 24) throw InputError("--layers: expected 1..24");
+    if (o.arch.latent < 8 || o.arch.latent > 2048) throw InputError("--latent: expected 8..2048");
+    if (o.arch.heads < 1 || o.arch.latent % o.arch.heads != 0) throw InputError("--heads: must divide --latent");
+    if (o.arch.ff < 8) throw InputError("--ff: expected at least 8");
     if (o.batch < 1 || o.batch > 4096) throw InputError("--batch: expected 1..4096");
     if (o.epochs < 1) throw InputError("--epochs: expected at least 1");
     if (o.max_minutes < 0 || !std::isfinite(o.max_minutes)) throw InputError("--max-minutes: expected >= 0");
@@ -189,10 +189,10 @@ void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const M
                         const GloveTable& table, const std::string& provenance) {
     fs::create_directories(o.out);
     BundleConfig cfg;
-    cfg.architecture.latent_dim = o.latent;
-    cfg.architecture.ff_size = o.ff;
-    cfg.architecture.num_heads = o.heads;
-    cfg.architecture.num_layers = o.layers;
+    cfg.architecture.latent_dim = o.arch.latent;
+    cfg.architecture.ff_size = o.arch.ff;
+    cfg.architecture.num_heads = o.arch.heads;
+    cfg.architecture.num_layers = o.arch.layers;
     cfg.architecture.dropout = o.dropout;
     cfg.text_encoder.kind = TextEncoderKind::kGlove;
     cfg.text_encoder.glove.vocab_size = table.size();
@@ -253,10 +253,10 @@ std::vector<EpochRecord> history_from_json(const nlohmann::json& a) {
 }  // namespace
 
 void apply_quick_settings(TrainOptions& o, bool max_minutes_given) {
-    o.layers = 1;
-    o.latent = 64;
-    o.ff = 128;
-    o.heads = 4;
+    o.arch.layers = 1;
+    o.arch.latent = 64;
+    o.arch.ff = 128;
+    o.arch.heads = 4;
     o.vocab_rank = 5000;
     if (!max_minutes_given) o.max_minutes = 3.0;
 }
@@ -344,7 +344,8 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
             throw InputError("--resume: no checkpoint at " + state_path.string());
         const auto state = nlohmann::json::parse(read_file(state_path.string()));
         const auto& a = state.at("options");
-        if (a.at("layers") != o.layers || a.at("latent") != o.latent || a.at("ff") != o.ff || a.at("heads") != o.heads)
+        if (a.at("layers") != o.arch.layers || a.at("latent") != o.arch.latent || a.at("ff") != o.arch.ff ||
+            a.at("heads") != o.arch.heads)
             throw InputError("--resume: the checkpoint's architecture (layers " + a.at("layers").dump() + ", latent " +
                              a.at("latent").dump() + ", ff " + a.at("ff").dump() + ", heads " + a.at("heads").dump() +
                              ") differs from the options");
@@ -362,9 +363,9 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
     }
     {
         std::ostringstream s;
-        s << "model: layers " << o.layers << ", latent " << o.latent << ", ff " << o.ff << ", heads " << o.heads
-          << ", " << n_params << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay << ", batch "
-          << o.batch << ", " << o.threads << " thread(s)";
+        s << "model: layers " << o.arch.layers << ", latent " << o.arch.latent << ", ff " << o.arch.ff << ", heads "
+          << o.arch.heads << ", " << n_params << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay
+          << ", batch " << o.batch << ", " << o.threads << " thread(s)";
         log(s.str());
     }
 
@@ -392,8 +393,8 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
         state["epoch"] = epoch;
         state["steps"] = steps;
         state["seconds"] = prior_seconds + seconds_since(session_start);
-        state["options"] = {{"layers", o.layers}, {"latent", o.latent}, {"ff", o.ff}, {"heads", o.heads},
-                            {"seed", o.seed}, {"batch", o.batch}, {"lr", o.lr}};
+        state["options"] = {{"layers", o.arch.layers}, {"latent", o.arch.latent}, {"ff", o.arch.ff},
+                            {"heads", o.arch.heads}, {"seed", o.seed}, {"batch", o.batch}, {"lr", o.lr}};
         state["history"] = history_json(history);
         write_file_atomically((ckpt_dir / "state.json").string(), state.dump(1));
         std::ostringstream prov;
@@ -538,10 +539,7 @@ double benchmark_train_step(const StepBenchmark& c) {
     torch::manual_seed(0);
     net::register_glove_backbone();
     TrainOptions o;
-    o.layers = c.layers;
-    o.latent = c.latent;
-    o.ff = c.ff;
-    o.heads = c.heads;
+    o.arch = c.arch;
     net::TemosNet model(make_arch(o));
     model->train();
     std::vector<torch::Tensor> params;

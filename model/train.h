@@ -28,6 +28,15 @@
 
 namespace tv {
 
+// The architecture sizes `temos-viz train` takes (--layers, --latent, --ff, --heads); the defaults are
+// the paper's.
+struct ArchSizes {
+    int layers = 6;
+    int latent = 256;
+    int ff = 1024;
+    int heads = 4;
+};
+
 struct TrainOptions {
     std::string data;        // Bandai folder or a folder of them
     std::string out;         // bundle directory to write
@@ -38,11 +47,7 @@ struct TrainOptions {
     uint64_t seed = 1234;
     bool resume = false;
     bool quick = false;      // small model, bandai-namco-1, a couple of minutes (CI smoke test)
-    // Architecture.
-    int layers = 6;
-    int latent = 256;
-    int ff = 1024;
-    int heads = 4;
+    ArchSizes arch;
     double dropout = 0.1;
     // Optimisation.
     int batch = 32;
@@ -93,7 +98,8 @@ TrainResult train_temos(const TrainOptions& options, const std::function<void(co
 // steps (after `warmup` untimed ones) of the full loss + backward + AdamW, on synthetic batches of
 // `batch` sequences of `frames` frames and 12-word texts, with the given architecture and threads.
 struct StepBenchmark {
-    int layers = 6, latent = 256, ff = 1024, heads = 4, batch = 32, frames = 60, words = 12, threads = 1;
+    ArchSizes arch;
+    int batch = 32, frames = 60, words = 12, threads = 1;
     int warmup = 3, steps = 10;
 };
 double benchmark_train_step(const StepBenchmark& config);

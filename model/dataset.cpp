@@ -174,6 +174,10 @@ std::vector<int> MotionDataset::split_indices(Split split) const {
     return out;
 }
 
+// A content with one or two clips (dance-short: one clip of 396 frames) would otherwise fill a large
+// part of an epoch with copies of itself: memorised, and slow, since attention cost grows with length.
+constexpr size_t kMaxOversampling = 4;
+
 std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::vector<int>& clips, int min_per_content,
                                           std::mt19937_64& rng) {
     std::vector<int> out = clips;
@@ -182,7 +186,8 @@ std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::ve
     for (int i : clips) by_content[ds.clips[i].content].push_back(i);
     for (auto& [content, members] : by_content) {
         std::shuffle(members.begin(), members.end(), rng);
-        for (size_t k = members.size(); k < static_cast<size_t>(min_per_content); ++k)
+        const size_t target = std::min(static_cast<size_t>(min_per_content), kMaxOversampling * members.size());
+        for (size_t k = members.size(); k < target; ++k)
             out.push_back(members[k % members.size()]);
     }
     return out;

@@ -65,10 +65,11 @@ TEST(Dataset, OversamplingRaisesRareContentsOnly) {
         times[i] += 1;
     }
     EXPECT_EQ(count["walk"], 40);  // above the minimum: each clip once
-    EXPECT_EQ(count["bow"], 20);
+    EXPECT_EQ(count["bow"], 12);   // at most four times its 3 clips
     EXPECT_EQ(count["kick"], 20);
-    for (int i = 40; i < 43; ++i) EXPECT_GE(times[i], 6) << "every bow clip is repeated about evenly";
-    for (int i = 40; i < 43; ++i) EXPECT_LE(times[i], 7);
+    for (int i = 40; i < 43; ++i) EXPECT_EQ(times[i], 4) << "every bow clip is repeated evenly";
+    for (int i = 43; i < 55; ++i) EXPECT_GE(times[i], 1);
+    for (int i = 43; i < 55; ++i) EXPECT_LE(times[i], 2);
     std::mt19937_64 other(99);
     EXPECT_EQ(oversample_rare_contents(ds, all, 20, other).size(), out.size());  // length independent of the rng
 }

@@ -1,6 +1,7 @@
 // train.cpp: the TEMOS training loop in LibTorch (see train.h for the recipe).
 #include "model/train.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -37,6 +38,18 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// LibTorch takes every activation, gradient and dropout mask from malloc and frees it within the
+// step. glibc serves such multi-megabyte blocks with mmap (or trims the heap top after the free),
+// so every step faults the same pages back in: measured 19k extra page faults per step at
+// --layers 2 --latent 128 --ff 512, which made the step 0.59 s against 0.35 s in PyTorch eager
+// (whose allocation history happens to raise glibc's adaptive thresholds). The sizes repeat every
+// step, so training keeps freed blocks in the heap for reuse: blocks up to 32 MB (the largest
+// threshold glibc accepts) come from the heap, and the heap is trimmed only past 1 GB free.
+void keep_freed_blocks_for_reuse() {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
 std::string format_duration(double s) {
@@ -268,6 +281,7 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
         if (log_fn) log_fn(s);
     };
     const auto t_start = Clock::now();
+    keep_freed_blocks_for_reuse();
     torch::set_num_threads(o.threads);
     torch::manual_seed(o.seed);
 
@@ -535,6 +549,7 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
 }
 
 double benchmark_train_step(const StepBenchmark& c) {
+    keep_freed_blocks_for_reuse();
     torch::set_num_threads(c.threads);
     torch::manual_seed(0);
     net::register_glove_backbone();

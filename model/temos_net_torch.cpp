@@ -10,7 +10,6 @@
 #include "motion/error.h"
 
 namespace tv::net {
-namespace F = torch::nn::functional;
 
 torch::Tensor positional_encoding_table(int64_t rows, int64_t d) {
     static std::mutex mutex;
@@ -65,8 +64,18 @@ void to_bf16(torch::nn::Linear& lin, bool on) {
 
 torch::Tensor activate(const torch::Tensor& x, bool gelu) { return gelu ? torch::gelu(x) : torch::relu(x); }
 
+// Dropout's kept-and-rescaled mask: 1 / (1 - p) with probability 1 - p, else 0 (p < 1: the bundle
+// caps dropout at 0.999). torch's CPU dropout draws this mask with bernoulli_(1 - p), a double and
+// two generator calls per element; rand_like draws one float: measured 2.7 ms instead of 6.2 ms for
+// a [1920, 512] tensor, and dropout was about a third of a training step. Same distribution and the
+// same x * mask arithmetic (and gradient) as torch's, another random stream.
+torch::Tensor dropout_mask(torch::IntArrayRef sizes, const torch::TensorOptions& options, double p) {
+    torch::NoGradGuard no_grad;
+    return torch::rand(sizes, options).ge_(p).div_(1 - p);
+}
+
 torch::Tensor maybe_dropout(const torch::Tensor& x, double p, bool training) {
-    return training && p > 0 ? F::dropout(x, F::DropoutFuncOptions().p(p).training(true)) : x;
+    return training && p > 0 ? x * dropout_mask(x.sizes(), x.options(), p) : x;
 }
 
 // Prepends mu/logvar tokens to x [B, L, D], adds PE, runs the encoder stack, returns outputs 0/1.
@@ -122,7 +131,7 @@ torch::Tensor MultiheadAttentionImpl::single_memory(const torch::Tensor& z, int6
     auto v = linear_weights(z, w_v, b_v);
     if (!is_training() || dropout <= 0) return linear_any(v, out_proj);  // [B, D]
     // The one attention weight (1.0) of each (sample, head, frame) goes through dropout.
-    auto weight = F::dropout(torch::ones({B, frames, heads, 1}, z.options()), F::DropoutFuncOptions().p(dropout).training(true));
+    auto weight = dropout_mask({B, frames, heads, 1}, z.options(), dropout);
     auto ctx = (weight * v.view({B, 1, heads, hd})).reshape({B, frames, d_model});
     return linear_any(ctx, out_proj);
 }

@@ -66,7 +66,7 @@ torch::Tensor activate(const torch::Tensor& x, bool gelu) { return gelu ? torch:
 
 // Dropout's kept-and-rescaled mask: 1 / (1 - p) with probability 1 - p, else 0 (p < 1: the bundle
 // caps dropout at 0.999). torch's CPU dropout draws this mask with bernoulli_(1 - p), a double and
-// two generator calls per element; rand_like draws one float: measured 2.7 ms instead of 6.2 ms for
+// two generator calls per element; torch::rand draws one float: measured 2.7 ms instead of 6.2 ms for
 // a [1920, 512] tensor, and dropout was about a third of a training step. Same distribution and the
 // same x * mask arithmetic (and gradient) as torch's, another random stream.
 torch::Tensor dropout_mask(torch::IntArrayRef sizes, const torch::TensorOptions& options, double p) {

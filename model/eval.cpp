@@ -119,7 +119,7 @@ std::string render_per_content(const std::vector<ContentAccuracy>& rows, bool ma
               << " | " << fmt(a.held_out, 2) << " |\n";
         return s.str();
     }
-    s << "action accuracy per content label (real / test sentences / held-out phrasings):\n";
+    s << "action accuracy per content label (real / test sentences / held-out phrasings, all samples):\n";
     for (size_t i = 0; i < rows.size(); ++i) {
         const auto& a = rows[i];
         std::snprintf(line, sizeof line, "  %-20s %3d clips %5.2f %5.2f %5.2f%s", a.content.c_str(), a.clips, a.real,
@@ -162,7 +162,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
 
     const int N = o.samples;
     std::vector<Motion> gt, gen1, held, stat, retr;
-    std::vector<std::vector<Motion>> samples;
+    std::vector<std::vector<Motion>> samples, held_samples;
     std::vector<std::vector<Motion>> retr_n;  // N random same-label train motions, for reference diversity
     std::vector<std::string> contents;
     long long frames = 0;
@@ -183,8 +183,8 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         g.samples = N;
         samples.push_back(model->generate(sentence, g));
         gen1.push_back(samples.back()[0]);
-        g.samples = 1;
-        held.push_back(model->generate(held_sentence, g)[0]);
+        held_samples.push_back(model->generate(held_sentence, g));
+        held.push_back(held_samples.back()[0]);
         stat.push_back(static_pose(T));
         const auto& pool = train_by_content.at(c.content);
         std::vector<Motion> rn;
@@ -248,6 +248,21 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         return ok;
     };
     const auto accuracy = [&](const std::vector<Motion>& m) { return mean_of(recognised(m)); };
+    // The same over all N samples of each clip's text: per clip, the fraction of (sample, recogniser)
+    // pairs that are right; last_spread gets each recogniser's accuracy averaged over the samples.
+    // One sample per text leaves a sampling error of about +-0.02 on 315 clips; N samples shrink it.
+    const auto recognised_all = [&](const std::vector<std::vector<Motion>>& per_clip) {
+        std::vector<double> ok(per_clip.size(), 0.0), spread_sum(recognisers.size(), 0.0);
+        for (int s = 0; s < N; ++s) {
+            std::vector<Motion> column;
+            for (const auto& m : per_clip) column.push_back(m[s]);
+            const std::vector<double> ok_s = recognised(column);
+            for (size_t i = 0; i < ok.size(); ++i) ok[i] += ok_s[i] / N;
+            for (size_t k = 0; k < spread_sum.size(); ++k) spread_sum[k] += last_spread[k] / N;
+        }
+        last_spread = spread_sum;
+        return ok;
+    };
     const auto spread = [&]() {
         const auto [lo, hi] = std::minmax_element(last_spread.begin(), last_spread.end());
         return std::make_pair(*lo, *hi);
@@ -287,27 +302,41 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         }
     }
     const MultiSampleMetrics multi = compute_multi_sample_metrics(gt_ptr, sample_ptr);
+    std::vector<std::vector<const Motion*>> held_ptr;
+    std::vector<Motion> held_flat;
+    for (const auto& per_clip : held_samples) {
+        held_ptr.emplace_back();
+        for (const auto& m : per_clip) {
+            held_ptr.back().push_back(&m);
+            held_flat.push_back(m);
+        }
+    }
+    const MultiSampleMetrics multi_held = compute_multi_sample_metrics(gt_ptr, held_ptr);
     std::vector<Motion> best, worst;
     for (size_t i = 0; i < gt.size(); ++i) {
         best.push_back(samples[i][multi.best_index[i]]);
         worst.push_back(samples[i][multi.worst_index[i]]);
         for (const auto& m : samples[i]) all_samples_flat.push_back(m);
     }
-    const std::vector<double> gen_ok = recognised(gen1);
+    // The checks and the per-content table use every sample; the one-sample rows are the paper's.
+    const std::vector<double> gen_ok = recognised_all(samples);
     const auto gen_spread = spread();
-    const std::vector<double> held_ok = recognised(held);
+    const std::vector<double> held_ok = recognised_all(held_samples);
     const auto held_spread = spread();
     r.per_content = per_content_accuracy(contents, real_ok, gen_ok, held_ok);
     const double gen_acc = mean_of(gen_ok), held_acc = mean_of(held_ok);
+    const double gen1_acc = accuracy(gen1), held1_acc = accuracy(held);
     const std::string n = std::to_string(N);
-    add_row("TEMOS, test sentences, 1 sample", compute_metrics(pairs_of(gen1)), skating(gen1), gen_acc,
+    add_row("TEMOS, test sentences, 1 sample", compute_metrics(pairs_of(gen1)), skating(gen1), gen1_acc,
             N >= 2 ? mean_of(div) : -1);
     if (N >= 2) {
-        add_row("TEMOS, test sentences, average of " + n, multi.average, skating(all_samples_flat), -1, -1);
+        add_row("TEMOS, test sentences, average of " + n, multi.average, skating(all_samples_flat), gen_acc, -1);
         add_row("TEMOS, test sentences, best of " + n + " (root APE)", multi.best, skating(best), accuracy(best), -1);
         add_row("TEMOS, test sentences, worst of " + n + " (root APE)", multi.worst, skating(worst), accuracy(worst), -1);
     }
-    add_row("TEMOS, held-out phrasings, 1 sample", compute_metrics(pairs_of(held)), skating(held), held_acc, -1);
+    add_row("TEMOS, held-out phrasings, 1 sample", compute_metrics(pairs_of(held)), skating(held), held1_acc, -1);
+    if (N >= 2)
+        add_row("TEMOS, held-out phrasings, average of " + n, multi_held.average, skating(held_flat), held_acc, -1);
     add_row("baseline: static mean pose", compute_metrics(pairs_of(stat)), skating(stat), accuracy(stat), 0.0);
     add_row("baseline: random same-label train motion", compute_metrics(pairs_of(retr)), skating(retr), accuracy(retr),
             N >= 2 ? mean_of(div_real) : -1);
@@ -318,12 +347,13 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     std::ostringstream checks;
     const EvalRow& g = r.rows[1];
     const EvalRow& st = r.rows[r.rows.size() - 2];
-    char line[512];
+    char line[1024];
     std::snprintf(line, sizeof line,
                   "checks: APE root %.3f vs static mean %.3f (%s); APE mean local %.3f vs %.3f (%s); action accuracy "
-                  "generated/real: test sentences %.3f/%.3f = %.2f, held-out phrasings %.3f/%.3f = %.2f (>= 0.80: %s, %s)\n",
+                  "generated (all %d samples per text)/real: test sentences %.3f/%.3f = %.2f, held-out phrasings "
+                  "%.3f/%.3f = %.2f (>= 0.80: %s, %s)\n",
                   g.ape.root, st.ape.root, g.ape.root < st.ape.root ? "better" : "NOT better", g.ape.mean_local,
-                  st.ape.mean_local, g.ape.mean_local < st.ape.mean_local ? "better" : "NOT better", gen_acc,
+                  st.ape.mean_local, g.ape.mean_local < st.ape.mean_local ? "better" : "NOT better", N, gen_acc,
                   r.real_accuracy, gen_acc / std::max(r.real_accuracy, 1e-9), held_acc, r.real_accuracy,
                   held_acc / std::max(r.real_accuracy, 1e-9), gen_acc >= 0.8 * r.real_accuracy ? "yes" : "NO",
                   held_acc >= 0.8 * r.real_accuracy ? "yes" : "NO");

@@ -10,8 +10,8 @@
 //     both the model and our ground truth (no x8 upsampling: the Bandai ground truth was decimated to
 //     12.5 fps by the importer, so comparing at 100 Hz would only interpolate both);
 //   - rows: one random sample per text (sample 0 of seed S), and average / best / worst over N
-//     samples (best and worst chosen per clip by root APE), for test sentences; the one-sample row
-//     for held-out phrasings; two baselines: the static mean pose (the train-split mean feature
+//     samples (best and worst chosen per clip by root APE), for test sentences; one sample and the
+//     average of N for held-out phrasings; two baselines: the static mean pose (the train-split mean feature
 //     vector repeated, i.e. a body standing still at the origin) and a random TRAIN motion with the
 //     same content label (cut or held at its last frame to the ground-truth length);
 //   - diversity: the mean pairwise distance between the N samples of a text (motion/metrics.h),
@@ -20,9 +20,11 @@
 //   - semantic correctness: the action recogniser (model/recognizer.h), trained on the TRAIN split's
 //     real motions (and mirrors), classifies the content label; its accuracy on the real motions of
 //     the split, on motions generated from the test sentences and from the held-out phrasings, and
-//     on the baselines; the same three accuracies per content label. The accuracy is the mean over
-//     several recognisers (seeds 7, 8, ...), each trained on one thread whatever --threads says, so
-//     that the table does not depend on --threads and one classifier's luck.
+//     on the baselines; the same three accuracies per content label. The checks against the goal
+//     (generated >= 0.8 x real) and the per-content table count all N samples of every text, since
+//     one sample per text leaves a sampling error of about +-0.02 on 315 clips. The accuracy is the
+//     mean over several recognisers (seeds 7, 8, ...), each trained on one thread whatever --threads
+//     says, so that the table depends neither on --threads nor on one classifier's luck.
 #pragma once
 
 #include <functional>

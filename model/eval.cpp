@@ -39,6 +39,12 @@ Motion fit_length(const Motion& m, int frames) {
     return out;
 }
 
+std::vector<const Motion*> pointers_of(const std::vector<Motion>& motions) {
+    std::vector<const Motion*> out;
+    for (const auto& m : motions) out.push_back(&m);
+    return out;
+}
+
 double mean_of(const std::vector<double>& v) {
     if (v.empty()) return 0;
     double s = 0;
@@ -209,6 +215,13 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         for (const auto& x : m) v.push_back(foot_skating_ratio(x));
         return mean_of(v);
     };
+    // Over every sample of every clip.
+    const auto skating_all = [](const std::vector<std::vector<Motion>>& per_clip) {
+        std::vector<double> v;
+        for (const auto& samples_of_clip : per_clip)
+            for (const auto& x : samples_of_clip) v.push_back(foot_skating_ratio(x));
+        return mean_of(v);
+    };
 
     // Several recognisers with different seeds, each trained with a fixed thread count: one small
     // classifier's accuracy on generated (out-of-distribution) motions swings by several points with
@@ -224,47 +237,55 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         recognisers.push_back(ActionRecognizer::train(ds, ro, log));
         recogniser_seconds += recognisers.back().train_seconds();
     }
-    // Per clip: the fraction of recognisers that give the clip's content label; and, per recogniser,
-    // its accuracy (for the spread).
-    std::vector<double> last_spread;
-    const auto recognised = [&](const std::vector<Motion>& m) {
+    // Recognition of one motion per clip: per clip, the fraction of recognisers that give the clip's
+    // content label; per recogniser, its accuracy (for the range printed in the notes).
+    struct Recognition {
+        std::vector<double> per_clip, per_recogniser;
+    };
+    const auto recognise = [&](const std::vector<const Motion*>& m) {
         std::vector<Features> feats;
         feats.reserve(m.size());
-        for (const auto& x : m) feats.push_back(motion_to_features(x));
+        for (const Motion* x : m) feats.push_back(motion_to_features(*x));
         std::vector<const Features*> ptr;
         for (const auto& f : feats) ptr.push_back(&f);
-        std::vector<double> ok(m.size(), 0.0);
-        last_spread.clear();
+        Recognition out;
+        out.per_clip.assign(m.size(), 0.0);
         for (const auto& rec : recognisers) {
             const auto pred = rec.classify(ptr);
             int hits = 0;
             for (size_t i = 0; i < pred.size(); ++i) {
                 const bool hit = pred[i] == rec.label_index(contents[i]);
-                ok[i] += hit ? 1.0 / recognisers.size() : 0.0;
+                out.per_clip[i] += hit ? 1.0 / recognisers.size() : 0.0;
                 hits += hit;
             }
-            last_spread.push_back(static_cast<double>(hits) / pred.size());
+            out.per_recogniser.push_back(static_cast<double>(hits) / pred.size());
         }
-        return ok;
+        return out;
     };
-    const auto accuracy = [&](const std::vector<Motion>& m) { return mean_of(recognised(m)); };
-    // The same over all N samples of each clip's text: per clip, the fraction of (sample, recogniser)
-    // pairs that are right; last_spread gets each recogniser's accuracy averaged over the samples.
-    // One sample per text leaves a sampling error of about +-0.02 on 315 clips; N samples shrink it.
-    const auto recognised_all = [&](const std::vector<std::vector<Motion>>& per_clip) {
-        std::vector<double> ok(per_clip.size(), 0.0), spread_sum(recognisers.size(), 0.0);
-        for (int s = 0; s < N; ++s) {
-            std::vector<Motion> column;
-            for (const auto& m : per_clip) column.push_back(m[s]);
-            const std::vector<double> ok_s = recognised(column);
-            for (size_t i = 0; i < ok.size(); ++i) ok[i] += ok_s[i] / N;
-            for (size_t k = 0; k < spread_sum.size(); ++k) spread_sum[k] += last_spread[k] / N;
+    const auto accuracy = [&](const std::vector<Motion>& m) { return mean_of(recognise(pointers_of(m)).per_clip); };
+    // Sample k of every clip's text, for each k, and their average: one sample per text leaves a
+    // sampling error of about +-0.02 on 315 clips; N samples shrink it.
+    const auto recognise_each_sample = [&](const std::vector<std::vector<Motion>>& per_clip) {
+        std::vector<Recognition> by_sample;
+        for (int k = 0; k < N; ++k) {
+            std::vector<const Motion*> column;
+            for (const auto& m : per_clip) column.push_back(&m[k]);
+            by_sample.push_back(recognise(column));
         }
-        last_spread = spread_sum;
-        return ok;
+        return by_sample;
     };
-    const auto spread = [&]() {
-        const auto [lo, hi] = std::minmax_element(last_spread.begin(), last_spread.end());
+    const auto average = [&](const std::vector<Recognition>& by_sample) {
+        Recognition out;
+        out.per_clip.assign(by_sample[0].per_clip.size(), 0.0);
+        out.per_recogniser.assign(recognisers.size(), 0.0);
+        for (const auto& r : by_sample) {
+            for (size_t i = 0; i < out.per_clip.size(); ++i) out.per_clip[i] += r.per_clip[i] / N;
+            for (size_t k = 0; k < out.per_recogniser.size(); ++k) out.per_recogniser[k] += r.per_recogniser[k] / N;
+        }
+        return out;
+    };
+    const auto range_of = [](const std::vector<double>& v) {
+        const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
         return std::make_pair(*lo, *hi);
     };
 
@@ -281,62 +302,49 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         row.diversity = div;
         r.rows.push_back(row);
     };
-    const std::vector<double> real_ok = recognised(gt);
+    const std::vector<double> real_ok = recognise(pointers_of(gt)).per_clip;
     r.real_accuracy = mean_of(real_ok);
     r.real_foot_skating = skating(gt);
     add_row("real motions (ground truth)", compute_metrics(pairs_of(gt)), r.real_foot_skating, r.real_accuracy, -1);
 
-    std::vector<const Motion*> gt_ptr;
-    std::vector<std::vector<const Motion*>> sample_ptr;
-    std::vector<Motion> all_samples_flat;
+    const std::vector<const Motion*> gt_ptr = pointers_of(gt);
+    std::vector<std::vector<const Motion*>> sample_ptr, held_ptr;
     std::vector<double> div, div_real;
     for (size_t i = 0; i < gt.size(); ++i) {
-        gt_ptr.push_back(&gt[i]);
-        std::vector<const Motion*> ps, pr;
-        for (const auto& m : samples[i]) ps.push_back(&m);
-        for (const auto& m : retr_n[i]) pr.push_back(&m);
-        sample_ptr.push_back(ps);
+        sample_ptr.push_back(pointers_of(samples[i]));
+        held_ptr.push_back(pointers_of(held_samples[i]));
         if (N >= 2) {
-            div.push_back(sample_diversity(ps));
-            div_real.push_back(sample_diversity(pr));
+            div.push_back(sample_diversity(sample_ptr.back()));
+            div_real.push_back(sample_diversity(pointers_of(retr_n[i])));
         }
     }
     const MultiSampleMetrics multi = compute_multi_sample_metrics(gt_ptr, sample_ptr);
-    std::vector<std::vector<const Motion*>> held_ptr;
-    std::vector<Motion> held_flat;
-    for (const auto& per_clip : held_samples) {
-        held_ptr.emplace_back();
-        for (const auto& m : per_clip) {
-            held_ptr.back().push_back(&m);
-            held_flat.push_back(m);
-        }
-    }
     const MultiSampleMetrics multi_held = compute_multi_sample_metrics(gt_ptr, held_ptr);
     std::vector<Motion> best, worst;
     for (size_t i = 0; i < gt.size(); ++i) {
         best.push_back(samples[i][multi.best_index[i]]);
         worst.push_back(samples[i][multi.worst_index[i]]);
-        for (const auto& m : samples[i]) all_samples_flat.push_back(m);
     }
-    // The checks and the per-content table use every sample; the one-sample rows are the paper's.
-    const std::vector<double> gen_ok = recognised_all(samples);
-    const auto gen_spread = spread();
-    const std::vector<double> held_ok = recognised_all(held_samples);
-    const auto held_spread = spread();
-    r.per_content = per_content_accuracy(contents, real_ok, gen_ok, held_ok);
-    const double gen_acc = mean_of(gen_ok), held_acc = mean_of(held_ok);
-    const double gen1_acc = accuracy(gen1), held1_acc = accuracy(held);
+    // The checks and the per-content table use every sample; the one-sample rows (sample 0) are the
+    // paper's.
+    const std::vector<Recognition> gen_by_sample = recognise_each_sample(samples);
+    const std::vector<Recognition> held_by_sample = recognise_each_sample(held_samples);
+    const Recognition gen_all = average(gen_by_sample), held_all = average(held_by_sample);
+    r.per_content = per_content_accuracy(contents, real_ok, gen_all.per_clip, held_all.per_clip);
+    const double gen_acc = mean_of(gen_all.per_clip), held_acc = mean_of(held_all.per_clip);
+    const double gen1_acc = mean_of(gen_by_sample[0].per_clip), held1_acc = mean_of(held_by_sample[0].per_clip);
+    const auto gen_spread = range_of(gen_all.per_recogniser), held_spread = range_of(held_all.per_recogniser);
     const std::string n = std::to_string(N);
     add_row("TEMOS, test sentences, 1 sample", compute_metrics(pairs_of(gen1)), skating(gen1), gen1_acc,
             N >= 2 ? mean_of(div) : -1);
     if (N >= 2) {
-        add_row("TEMOS, test sentences, average of " + n, multi.average, skating(all_samples_flat), gen_acc, -1);
+        add_row("TEMOS, test sentences, average of " + n, multi.average, skating_all(samples), gen_acc, -1);
         add_row("TEMOS, test sentences, best of " + n + " (root APE)", multi.best, skating(best), accuracy(best), -1);
         add_row("TEMOS, test sentences, worst of " + n + " (root APE)", multi.worst, skating(worst), accuracy(worst), -1);
     }
     add_row("TEMOS, held-out phrasings, 1 sample", compute_metrics(pairs_of(held)), skating(held), held1_acc, -1);
     if (N >= 2)
-        add_row("TEMOS, held-out phrasings, average of " + n, multi_held.average, skating(held_flat), held_acc, -1);
+        add_row("TEMOS, held-out phrasings, average of " + n, multi_held.average, skating_all(held_samples), held_acc, -1);
     add_row("baseline: static mean pose", compute_metrics(pairs_of(stat)), skating(stat), accuracy(stat), 0.0);
     add_row("baseline: random same-label train motion", compute_metrics(pairs_of(retr)), skating(retr), accuracy(retr),
             N >= 2 ? mean_of(div_real) : -1);

@@ -11,8 +11,8 @@
 //     12.5 fps by the importer, so comparing at 100 Hz would only interpolate both);
 //   - rows: one random sample per text (sample 0 of seed S), and average / best / worst over N
 //     samples (best and worst chosen per clip by root APE), for test sentences; one sample and the
-//     average of N for held-out phrasings; two baselines: the static mean pose (the train-split mean feature
-//     vector repeated, i.e. a body standing still at the origin) and a random TRAIN motion with the
+//     average of N for held-out phrasings; two baselines: the static mean pose (the train-split mean
+//     feature vector repeated, i.e. a body standing still at the origin) and a random TRAIN motion with the
 //     same content label (cut or held at its last frame to the ground-truth length);
 //   - diversity: the mean pairwise distance between the N samples of a text (motion/metrics.h),
 //     averaged over texts; the same measure over N random same-label training motions for reference;

@@ -67,8 +67,8 @@ struct MotionDataset {
 
 // One epoch's clip list with the rare contents repeated: every content label with fewer than
 // `min_per_content` of `clips` gets extra entries (its clips again, cycling through a shuffled copy)
-// up to that count, but at most four times its own count; other clips appear once. min_per_content <= 0 returns `clips`. The length does
-// not depend on `rng`. Not in the paper: Bandai dataset 1's contents have ~12 training clips each
+// up to that count, but at most four times its own count; other clips appear once.
+// min_per_content <= 0 returns `clips`. The length does not depend on `rng`. Not in the paper: Bandai dataset 1's contents have ~12 training clips each
 // against ~240 for dataset 2's, and were not learnt without it.
 std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::vector<int>& clips, int min_per_content,
                                           std::mt19937_64& rng);

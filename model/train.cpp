@@ -385,7 +385,7 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
 
     const bool tty = isatty(2);
     const double budget = o.max_minutes > 0 ? o.max_minutes * 60.0 : 1e300;
-    std::mt19937_64 size_rng(0);
+    std::mt19937_64 size_rng(0);  // any generator: the oversampled length does not depend on it
     const size_t epoch_clips = oversample_rare_contents(ds, train_clips, o.min_clips_per_content, size_rng).size();
     const int batches_per_epoch = static_cast<int>((epoch_clips + o.batch - 1) / o.batch);
     TrainResult result;

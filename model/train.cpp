@@ -5,15 +5,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
 #include <random>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
@@ -25,6 +28,7 @@
 #include "model/safetensors.h"
 #include "model/sentences.h"
 #include "model/temos_net_torch.h"
+#include "motion/body_stats.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 
@@ -87,15 +91,38 @@ void check_options(const TrainOptions& o) {
     if (o.max_minutes < 0 || !std::isfinite(o.max_minutes)) throw InputError("--max-minutes: expected >= 0");
     if (o.threads < 1 || o.threads > 256) throw InputError("--threads: expected 1..256");
     if (!(o.lr > 0)) throw InputError("--lr: expected > 0");
+    if (!(o.text_rec_weight >= 0 && o.text_rec_weight <= 1000)) throw InputError("--text-weight: expected 0..1000");
+    if (!(o.kl_weight >= 0 && o.kl_weight <= 1000)) throw InputError("--kl-weight: expected 0..1000");
     if (!(o.word_dropout >= 0 && o.word_dropout < 1)) throw InputError("--word-dropout: expected 0 <= P < 1");
     if (o.min_clips_per_content < 0) throw InputError("--min-clips-per-content: expected >= 0");
+    if (o.warmup_steps < 0) throw InputError("--warmup-steps: expected >= 0");
+    if (o.lr_decay_epochs < 0) throw InputError("--lr-decay-epochs: expected >= 0");
+    if (!(o.lr_min >= 0 && o.lr_min <= o.lr)) throw InputError("--lr-min: expected 0 <= lr-min <= --lr");
+    if (!(o.velocity_weight >= 0 && std::isfinite(o.velocity_weight)))
+        throw InputError("--velocity-weight: expected >= 0");
+    if (!(o.mirror_probability >= 0 && o.mirror_probability <= 1)) throw InputError("--mirror: expected 0..1");
+    if (o.crop_frames != 0 && o.crop_frames < 10) throw InputError("--crop: expected 0 or at least 10 frames");
+    if (o.snapshot_every < 0) throw InputError("--snapshot-every: expected >= 0");
+    if (o.resume && !o.init_from.empty()) throw InputError("--init: cannot be combined with --resume");
 }
 
-// One clip of a batch, as the loop sees it.
+// One clip of a batch, as the loop sees it: frames [start, start + frames) of `features`.
 struct Sample {
     const Features* features = nullptr;
     std::vector<int> word_ids;
+    int start = 0;
+    int frames = 0;
 };
+
+// A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it.
+Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng) {
+    Sample s{f, std::move(word_ids), 0, f->frames};
+    if (crop_frames > 0 && f->frames > crop_frames) {
+        s.start = std::uniform_int_distribution<int>(0, f->frames - crop_frames)(rng);
+        s.frames = crop_frames;
+    }
+    return s;
+}
 
 struct Batch {
     torch::Tensor features;   // [B, T, 64] normalised, padded with 0
@@ -108,18 +135,19 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     const int64_t B = static_cast<int64_t>(samples.size());
     int64_t T = 0, L = 1;
     for (const auto& s : samples) {
-        T = std::max<int64_t>(T, s.features->frames);
+        T = std::max<int64_t>(T, s.frames);
         L = std::max<int64_t>(L, static_cast<int64_t>(s.word_ids.size()));
     }
     std::vector<float> feats(static_cast<size_t>(B * T * kNumFeatures), 0.0f);
     std::vector<int64_t> lengths(B), ids(static_cast<size_t>(B * L), 0);
     std::vector<uint8_t> wvalid(static_cast<size_t>(B * L), 0);
     for (int64_t b = 0; b < B; ++b) {
-        const Features& f = *samples[b].features;
-        lengths[b] = f.frames;
-        for (int t = 0; t < f.frames; ++t)
+        const Sample& s = samples[b];
+        lengths[b] = s.frames;
+        for (int t = 0; t < s.frames; ++t)
             for (int d = 0; d < kNumFeatures; ++d)
-                feats[(b * T + t) * kNumFeatures + d] = (f.at(t, d) - stats.mean[d]) / (stats.std[d] + 1e-12f);
+                feats[(b * T + t) * kNumFeatures + d] =
+                    (s.features->at(s.start + t, d) - stats.mean[d]) / (stats.std[d] + 1e-12f);
         for (size_t w = 0; w < samples[b].word_ids.size(); ++w) {
             ids[b * L + w] = samples[b].word_ids[w];
             wvalid[b * L + w] = 1;
@@ -147,11 +175,45 @@ torch::Tensor kl_standard(const torch::Tensor& mu, const torch::Tensor& logvar) 
     return (0.5 * (-logvar) + (torch::exp(logvar) + mu.pow(2)) / 2 - 0.5).mean();
 }
 
+// SmoothL1 between the frame-to-frame differences of decoded and real features, over the frame
+// pairs where both frames are real; `inv_std` [64] scales each dimension's differences to unit std.
+torch::Tensor velocity_loss(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
+                            const torch::Tensor& inv_std) {
+    const auto pair = valid.slice(1, 1).logical_and(valid.slice(1, 0, -1)).to(torch::kFloat32);  // [B, T-1]
+    const auto d_out = (out.slice(1, 1) - out.slice(1, 0, -1)) * inv_std;
+    const auto d_real = (target.slice(1, 1) - target.slice(1, 0, -1)) * inv_std;
+    const auto per_pair =
+        F::smooth_l1_loss(d_out, d_real, F::SmoothL1LossFuncOptions().reduction(torch::kNone)).mean(-1);
+    return (per_pair * pair).sum() / pair.sum().clamp_min(1.0);
+}
+
+// Per dimension, std of the normalised features' frame-to-frame differences over `clips` (originals
+// and mirrors), as the reciprocal that velocity_loss multiplies by.
+torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<int>& clips) {
+    std::array<double, kNumFeatures> sum{}, sum2{};
+    long long n = 0;
+    for (int i : clips)
+        for (const Features* f : {&ds.clips[i].features, &ds.clips[i].mirrored})
+            for (int t = 0; t + 1 < f->frames; ++t, ++n)
+                for (int d = 0; d < kNumFeatures; ++d) {
+                    const double v = (f->at(t + 1, d) - f->at(t, d)) / (ds.stats.std[d] + 1e-12);
+                    sum[d] += v;
+                    sum2[d] += v * v;
+                }
+    std::vector<float> inv(kNumFeatures, 1.0f);
+    for (int d = 0; d < kNumFeatures && n > 1; ++d) {
+        const double var = (sum2[d] - sum[d] * sum[d] / n) / (n - 1);
+        inv[d] = static_cast<float>(1.0 / std::max(std::sqrt(std::max(var, 0.0)), 1e-3));
+    }
+    return torch::tensor(inv);
+}
+
 struct Losses {
-    torch::Tensor total, rec_text, rec_motion, kl, latent;
+    torch::Tensor total, rec_text, rec_motion, kl, latent, velocity;
 };
 
-Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainOptions& o) {
+Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainOptions& o,
+                      const torch::Tensor& velocity_inv_std) {
     const auto dt = model.textencoder->head(batch.words, batch.words_valid);
     const auto dm = model.motionencoder->forward(batch.features, batch.valid);
     const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
@@ -164,7 +226,14 @@ Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainO
     l.kl = kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar) + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar) +
            kl_standard(dt.mu, dt.logvar) + kl_standard(dm.mu, dm.logvar);
     l.latent = F::smooth_l1_loss(zt, zm);
-    l.total = l.rec_text + l.rec_motion + o.kl_weight * l.kl + o.latent_weight * l.latent;
+    l.total = o.text_rec_weight * l.rec_text + l.rec_motion + o.kl_weight * l.kl + o.latent_weight * l.latent;
+    if (o.velocity_weight > 0) {
+        l.velocity = velocity_loss(out_t, batch.features, batch.valid, velocity_inv_std) +
+                     velocity_loss(out_m, batch.features, batch.valid, velocity_inv_std);
+        l.total = l.total + o.velocity_weight * l.velocity;
+    } else {
+        l.velocity = torch::zeros({});
+    }
     return l;
 }
 
@@ -197,6 +266,110 @@ void save_torch_atomically(const std::function<void(const std::string&)>& save, 
     fs::rename(tmp, path);
 }
 
+// The learning rate of step `step` (0-based) under the warm-up and cosine options (train.h).
+double learning_rate_at(const TrainOptions& o, long long step, int batches_per_epoch) {
+    double lr = o.lr;
+    if (o.lr_decay_epochs > 0) {
+        const double progress =
+            std::min(1.0, static_cast<double>(step) / (static_cast<double>(o.lr_decay_epochs) * batches_per_epoch));
+        lr = o.lr_min + (o.lr - o.lr_min) * 0.5 * (1.0 + std::cos(M_PI * progress));
+    }
+    if (o.warmup_steps > 0 && step < o.warmup_steps) lr *= static_cast<double>(step + 1) / o.warmup_steps;
+    return lr;
+}
+
+void set_learning_rate(torch::optim::AdamW& optimizer, double lr) {
+    for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+}
+
+// Features [T, 64] of one decoded sequence (normalised) as a motion in the TEMOS frame.
+Motion decoded_motion(const torch::Tensor& normalised, int frames, const FeatureStats& stats) {
+    const auto values = normalised.slice(0, 0, frames).contiguous();
+    Features f = make_features(frames);
+    std::memcpy(f.values.data(), values.data_ptr<float>(), f.values.size() * sizeof(float));
+    unnormalise_features(f, stats);
+    return features_to_motion(f);
+}
+
+// Validation limb speed of both paths over that of the real clips (EpochRecord::val_limb_*): the
+// motion path decodes the encoder's mean, the text path one sample of each sentence (fixed seed).
+std::pair<double, double> validation_limb_ratios(net::TemosNetImpl& model, const std::vector<Sample>& samples,
+                                                 const FeatureStats& stats, const torch::Tensor& table, int batch,
+                                                 uint64_t seed) {
+    torch::manual_seed(seed);
+    double real = 0, motion_path = 0, text_path = 0;
+    for (size_t i = 0; i < samples.size(); i += batch) {
+        const std::vector<Sample> part(samples.begin() + static_cast<long>(i),
+                                       samples.begin() + static_cast<long>(std::min(samples.size(), i + batch)));
+        const Batch b = make_batch(part, stats, table);
+        const auto dm = model.motionencoder->forward(b.features, b.valid);
+        const auto dt = model.textencoder->head(b.words, b.words_valid);
+        const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
+        const auto out_m = model.motiondecoder->forward(dm.mu, b.valid);
+        const auto out_t = model.motiondecoder->forward(zt, b.valid);
+        for (size_t k = 0; k < part.size(); ++k) {
+            const int T = part[k].frames;
+            const auto idx = static_cast<int64_t>(k);
+            real += body_stats(decoded_motion(b.features[idx], T, stats)).limb_speed;
+            motion_path += body_stats(decoded_motion(out_m[idx], T, stats)).limb_speed;
+            text_path += body_stats(decoded_motion(out_t[idx], T, stats)).limb_speed;
+        }
+    }
+    if (real <= 0) return {0.0, 0.0};
+    return {motion_path / real, text_path / real};
+}
+
+// --init: copies every parameter of a bundle of the same architecture into the model.
+void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
+    const ModelBundle bundle = load_bundle(o.init_from);
+    const auto& a = bundle.config.architecture;
+    if (a.num_layers != o.arch.layers || a.latent_dim != o.arch.latent || a.ff_size != o.arch.ff ||
+        a.num_heads != o.arch.heads)
+        throw InputError("--init: " + o.init_from + " has layers " + std::to_string(a.num_layers) + ", latent " +
+                         std::to_string(a.latent_dim) + ", ff " + std::to_string(a.ff_size) + ", heads " +
+                         std::to_string(a.num_heads) + ", unlike the options");
+    torch::NoGradGuard no_grad;
+    for (auto& p : model.named_parameters(true)) {
+        const TensorInfo* info = bundle.weights.find(p.key());
+        if (!info) throw InputError("--init: " + o.init_from + " has no tensor '" + p.key() + "'");
+        const std::vector<float> values = bundle.weights.to_float32(*info);
+        if (static_cast<int64_t>(values.size()) != p.value().numel())
+            throw InputError("--init: " + o.init_from + ": tensor '" + p.key() + "' has the wrong shape");
+        p.value().copy_(torch::from_blob(const_cast<float*>(values.data()), p.value().sizes(), torch::kFloat32));
+    }
+}
+
+// The clips named by --only-clips (any split); InputError naming the first one that is missing.
+std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::string>& names) {
+    std::vector<int> out;
+    for (const auto& n : names) {
+        const auto it = std::find_if(ds.clips.begin(), ds.clips.end(), [&](const DatasetClip& c) { return c.name == n; });
+        if (it == ds.clips.end()) throw InputError("--only-clips: no clip named '" + n + "' in the data");
+        out.push_back(static_cast<int>(it - ds.clips.begin()));
+    }
+    return out;
+}
+
+// The model's parameters as safetensors (float16 or float32, official names).
+SafeTensorsWriter weights_writer(net::TemosNetImpl& model, bool float16) {
+    SafeTensorsWriter w;
+    torch::NoGradGuard no_grad;
+    for (const auto& p : model.named_parameters(true)) {
+        const auto t = p.value().detach().to(torch::kFloat32).contiguous();
+        std::vector<int64_t> shape(t.sizes().begin(), t.sizes().end());
+        if (float16) {
+            const float* src = t.data_ptr<float>();
+            std::vector<uint16_t> half(static_cast<size_t>(t.numel()));
+            for (size_t i = 0; i < half.size(); ++i) half[i] = f16_from_float(src[i]);
+            w.add(p.key(), DType::kF16, shape, half.data(), half.size() * sizeof(uint16_t));
+        } else {
+            w.add_f32(p.key(), shape, t.data_ptr<float>());
+        }
+    }
+    w.set_metadata("format", "pt");
+    return w;
+}
+
 // The bundle: config.json + weights.safetensors + the GloVe files.
 void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const MotionDataset& ds,
                         const GloveTable& table, const std::string& provenance) {
@@ -214,23 +387,8 @@ void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const M
     cfg.features.mean.assign(ds.stats.mean.begin(), ds.stats.mean.end());
     cfg.features.std.assign(ds.stats.std.begin(), ds.stats.std.end());
     cfg.provenance = provenance;
-    SafeTensorsWriter w;
-    torch::NoGradGuard no_grad;
-    for (const auto& p : model.named_parameters(true)) {
-        const auto t = p.value().detach().to(torch::kFloat32).contiguous();
-        std::vector<int64_t> shape(t.sizes().begin(), t.sizes().end());
-        if (o.float16_weights) {
-            const float* src = t.data_ptr<float>();
-            std::vector<uint16_t> half(static_cast<size_t>(t.numel()));
-            for (size_t i = 0; i < half.size(); ++i) half[i] = f16_from_float(src[i]);
-            w.add(p.key(), DType::kF16, shape, half.data(), half.size() * sizeof(uint16_t));
-        } else {
-            w.add_f32(p.key(), shape, t.data_ptr<float>());
-        }
-    }
-    w.set_metadata("format", "pt");
     table.save(o.out);
-    write_bundle(o.out, cfg, w);
+    write_bundle(o.out, cfg, weights_writer(model, o.float16_weights));
 }
 
 nlohmann::json history_json(const std::vector<EpochRecord>& h) {
@@ -239,7 +397,8 @@ nlohmann::json history_json(const std::vector<EpochRecord>& h) {
         a.push_back({{"epoch", r.epoch}, {"train_loss", r.train_loss}, {"train_rec_text", r.train_rec_text},
                      {"train_rec_motion", r.train_rec_motion}, {"train_kl", r.train_kl},
                      {"train_latent", r.train_latent}, {"val_loss", r.val_loss}, {"val_rec_text", r.val_rec_text},
-                     {"val_rec_motion", r.val_rec_motion}, {"seconds", r.seconds}, {"steps", r.steps}});
+                     {"val_rec_motion", r.val_rec_motion}, {"val_limb_motion", r.val_limb_motion},
+                     {"val_limb_text", r.val_limb_text}, {"lr", r.lr}, {"seconds", r.seconds}, {"steps", r.steps}});
     return a;
 }
 
@@ -256,6 +415,9 @@ std::vector<EpochRecord> history_from_json(const nlohmann::json& a) {
         r.val_loss = j.at("val_loss");
         r.val_rec_text = j.at("val_rec_text");
         r.val_rec_motion = j.at("val_rec_motion");
+        r.val_limb_motion = j.value("val_limb_motion", 0.0);
+        r.val_limb_text = j.value("val_limb_text", 0.0);
+        r.lr = j.value("lr", 0.0);
         r.seconds = j.at("seconds");
         r.steps = j.at("steps");
         h.push_back(r);
@@ -299,12 +461,19 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
     DatasetBuildOptions build;
     build.threads = std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
     const MotionDataset ds = load_or_build_dataset(data, o.cache, build, log);
-    const std::vector<int> train_clips = ds.split_indices(Split::kTrain);
-    const std::vector<int> val_clips = ds.split_indices(Split::kVal);
+    const std::vector<int> train_clips =
+        o.only_clips.empty() ? ds.split_indices(Split::kTrain) : named_clips(ds, o.only_clips);
+    const std::vector<int> val_clips = o.only_clips.empty() ? ds.split_indices(Split::kVal) : train_clips;
+    const torch::Tensor velocity_inv_std = velocity_inverse_std(ds, train_clips);
     {
         std::ostringstream s;
-        s << "dataset: " << ds.clips.size() << " clips; train " << train_clips.size() << " (" << ds.total_frames(Split::kTrain)
-          << " frames), val " << val_clips.size() << " (" << ds.total_frames(Split::kVal) << "), test "
+        const auto frames_of = [&](const std::vector<int>& clips) {
+            long long n = 0;
+            for (int i : clips) n += ds.clips[i].features.frames;
+            return n;
+        };
+        s << "dataset: " << ds.clips.size() << " clips; train " << train_clips.size() << " (" << frames_of(train_clips)
+          << " frames), val " << val_clips.size() << " (" << frames_of(val_clips) << "), test "
           << ds.split_indices(Split::kTest).size() << " (" << ds.total_frames(Split::kTest) << ") at 12.5 fps";
         log(s.str());
     }
@@ -347,6 +516,10 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
             n_params += p.numel();
         }
     torch::optim::AdamW optimizer(params, torch::optim::AdamWOptions(o.lr).weight_decay(o.weight_decay));
+    if (!o.init_from.empty()) {
+        init_from_bundle(*model, o);
+        log("init: weights from " + o.init_from);
+    }
 
     std::vector<EpochRecord> history;
     int start_epoch = 1;
@@ -365,10 +538,8 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
                              ") differs from the options");
         torch::load(model, (ckpt_dir / "model.pt").string());
         torch::load(optimizer, (ckpt_dir / "optimizer.pt").string());
-        // The loaded state carries the old learning rate; the options' one wins (lets a resumed run
-        // anneal, e.g. --lr 1e-4 after a phase at 2e-4).
-        for (auto& group : optimizer.param_groups())
-            static_cast<torch::optim::AdamWOptions&>(group.options()).lr(o.lr);
+        // The loaded state carries the old learning rate; the options' one (and schedule, set
+        // before every step) wins: lets a resumed run anneal, e.g. --lr 1e-4 after a phase at 2e-4.
         history = history_from_json(state.at("history"));
         start_epoch = state.at("epoch").get<int>() + 1;
         steps = state.at("steps").get<long long>();
@@ -398,6 +569,11 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
                                   std::to_string(train_clips.size()) + " train clips + mirrors)";
     if (!o.command_line.empty()) provenance_base += "; command: " + o.command_line;
 
+    const auto save_snapshot = [&](int epoch) {
+        const fs::path dir = ckpt_dir / "snapshots";
+        fs::create_directories(dir);
+        weights_writer(*model, o.float16_weights).write((dir / ("epoch-" + std::to_string(epoch) + ".safetensors")).string());
+    };
     const auto save_all = [&](int epoch) {
         fs::create_directories(ckpt_dir);
         save_torch_atomically([&](const std::string& p) { torch::save(model, p); }, (ckpt_dir / "model.pt").string());
@@ -426,8 +602,9 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
             const DatasetClip& c = ds.clips[i];
             const bool mirror = (vrng() & 1) != 0;
             const std::string content = mirror ? mirror_content(c.content) : c.content;
-            val_samples.push_back({mirror ? &c.mirrored : &c.features,
-                                   encode_ids(table, random_sentence(content, c.style, PhrasingSet::kTrain, vrng))});
+            val_samples.push_back(make_sample(mirror ? &c.mirrored : &c.features,
+                                              encode_ids(table, random_sentence(content, c.style, PhrasingSet::kTrain, vrng)),
+                                              0, vrng));
         }
     }
 
@@ -438,7 +615,7 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
         std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<uint64_t>(epoch));
         const auto batches =
             epoch_batches(oversample_rare_contents(ds, train_clips, o.min_clips_per_content, rng), ds, o.batch, rng);
-        double sum_total = 0, sum_rt = 0, sum_rm = 0, sum_kl = 0, sum_lat = 0;
+        double sum_total = 0, sum_rt = 0, sum_rm = 0, sum_kl = 0, sum_lat = 0, sum_vel = 0;
         int nb = 0;
         for (const auto& bidx : batches) {
             if (seconds_since(session_start) > budget) {
@@ -448,14 +625,16 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
             std::vector<Sample> samples;
             for (int i : bidx) {
                 const DatasetClip& c = ds.clips[i];
-                const bool mirror = (rng() & 1) != 0;
+                const bool mirror = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < o.mirror_probability;
                 const std::string content = mirror ? mirror_content(c.content) : c.content;
                 const std::vector<int> ids =
                     encode_ids(table, random_sentence(content, c.style, PhrasingSet::kTrain, rng));
-                samples.push_back({mirror ? &c.mirrored : &c.features, drop_words(ids, o.word_dropout, rng)});
+                samples.push_back(
+                    make_sample(mirror ? &c.mirrored : &c.features, drop_words(ids, o.word_dropout, rng), o.crop_frames, rng));
             }
             const Batch batch = make_batch(samples, ds.stats, table_tensor);
-            const Losses l = compute_losses(*model, batch, o);
+            set_learning_rate(optimizer, learning_rate_at(o, steps, batches_per_epoch));
+            const Losses l = compute_losses(*model, batch, o, velocity_inv_std);
             optimizer.zero_grad();
             l.total.backward();
             optimizer.step();
@@ -467,6 +646,7 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
             sum_rm += l.rec_motion.item<double>();
             sum_kl += l.kl.item<double>();
             sum_lat += l.latent.item<double>();
+            sum_vel += l.velocity.item<double>();
             const double el = seconds_since(session_start);
             const double its = session_steps / std::max(el, 1e-9);
             if (tty || std::chrono::duration<double>(Clock::now() - last_line).count() > 30) {
@@ -477,10 +657,10 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
                 char line[512];
                 std::snprintf(line, sizeof line,
                               "epoch %d/%d [%s%s] %d/%d  %.2f it/s  ETA %s  loss %.4f (text %.4f motion %.4f kl %.3f "
-                              "latent %.4f)",
+                              "latent %.4f velocity %.4f)",
                               epoch, o.epochs, std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
                               nb, batches_per_epoch, its, format_duration(eta).c_str(), sum_total / nb, sum_rt / nb,
-                              sum_rm / nb, sum_kl / nb, sum_lat / nb);
+                              sum_rm / nb, sum_kl / nb, sum_lat / nb, sum_vel / nb);
                 if (tty && o.progress_bar) {
                     std::fprintf(stderr, "\r%s\x1b[K", line);
                     std::fflush(stderr);
@@ -510,7 +690,7 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
             for (size_t i = 0; i < val_samples.size(); i += o.batch) {
                 const std::vector<Sample> part(val_samples.begin() + static_cast<long>(i),
                                                val_samples.begin() + static_cast<long>(std::min(val_samples.size(), i + o.batch)));
-                const Losses l = compute_losses(*model, make_batch(part, ds.stats, table_tensor), o);
+                const Losses l = compute_losses(*model, make_batch(part, ds.stats, table_tensor), o, velocity_inv_std);
                 vt += l.total.item<double>() * part.size();
                 vrt += l.rec_text.item<double>() * part.size();
                 vrm += l.rec_motion.item<double>() * part.size();
@@ -519,21 +699,26 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
             rec.val_loss = vt / vn;
             rec.val_rec_text = vrt / vn;
             rec.val_rec_motion = vrm / vn;
+            std::tie(rec.val_limb_motion, rec.val_limb_text) =
+                validation_limb_ratios(*model, val_samples, ds.stats, table_tensor, o.batch, o.seed + 78);
             torch::manual_seed(o.seed * 7919ULL + static_cast<uint64_t>(epoch));
         }
         rec.seconds = prior_seconds + seconds_since(session_start);
         rec.steps = steps;
+        rec.lr = learning_rate_at(o, std::max(0LL, steps - 1), batches_per_epoch);
         history.push_back(rec);
         last_done_epoch = epoch;
-        char line[400];
+        char line[512];
         std::snprintf(line, sizeof line,
-                      "epoch %d done%s: train loss %.4f (text %.4f motion %.4f kl %.3f latent %.4f)  val loss %.4f (text "
-                      "%.4f motion %.4f)  %lld steps, %.2f it/s, %s elapsed",
+                      "epoch %d done%s: train loss %.4f (text %.4f motion %.4f kl %.3f latent %.4f velocity %.4f)  val "
+                      "loss %.4f (text %.4f motion %.4f)  val limb speed / real: motion path %.2f, text path %.2f  lr "
+                      "%.2g  %lld steps, %.2f it/s, %s elapsed",
                       epoch, nb < batches_per_epoch ? " (partial)" : "", rec.train_loss, rec.train_rec_text,
-                      rec.train_rec_motion, rec.train_kl, rec.train_latent, rec.val_loss, rec.val_rec_text,
-                      rec.val_rec_motion, steps, session_steps / std::max(seconds_since(session_start), 1e-9),
-                      format_duration(rec.seconds).c_str());
+                      rec.train_rec_motion, rec.train_kl, rec.train_latent, sum_vel / nb, rec.val_loss, rec.val_rec_text,
+                      rec.val_rec_motion, rec.val_limb_motion, rec.val_limb_text, rec.lr, steps,
+                      session_steps / std::max(seconds_since(session_start), 1e-9), format_duration(rec.seconds).c_str());
         log(line);
+        if (o.snapshot_every > 0 && epoch % o.snapshot_every == 0) save_snapshot(epoch);
         // Checkpoint + bundle every 2 minutes, and always at the end.
         if (std::chrono::duration<double>(Clock::now() - last_ckpt).count() > 120) save_all(epoch);
     }
@@ -569,7 +754,7 @@ double benchmark_train_step(const StepBenchmark& c) {
     double total = 0;
     for (int i = 0; i < c.warmup + c.steps; ++i) {
         const auto t0 = Clock::now();
-        const Losses l = compute_losses(*model, b, o);
+        const Losses l = compute_losses(*model, b, o, torch::Tensor());
         optimizer.zero_grad();
         l.total.backward();
         optimizer.step();

@@ -9,13 +9,16 @@
 // normalised features) + 1e-5 * (KL(q_t||q_m) + KL(q_m||q_t) + KL(q_t||N) + KL(q_m||N)) (each the
 // mean over batch and latent dims, as torch.distributions.kl_divergence(...).mean()) + 1e-5 *
 // SmoothL1(z_text, z_motion). AdamW lr 1e-4, betas (0.9, 0.999), weight decay 0.01, no schedule,
-// batch 32, dropout 0.1.
-// Data: every epoch visits each TRAIN clip once, mirrored with probability 1/2 (joint sides swapped,
+// batch 32, dropout 0.1. Options outside the paper (each off by default unless said): text-path
+// weight, learning-rate warm-up and cosine decay, a velocity loss, random crops of long clips, word
+// dropout, repeats of rare contents, the mirroring probability (0.5 by default), starting weights.
+// Data: every epoch visits each TRAIN clip once, mirrored with probability --mirror (joint sides swapped,
 // content label mirrored, so the sentence's "left"/"right" follow), with one random training
 // phrasing of its (content, style) (model/sentences.h). Batches are drawn from length buckets (the
 // shuffled clips are cut into pools of 8 batches, each pool sorted by length) so that a batch pads
 // to similar lengths; the batch order is shuffled again. Validation: the same loss on the VAL split
-// in eval mode (no dropout) with a fixed seed, once per epoch.
+// in eval mode (no dropout) with a fixed seed, once per epoch, and the limb speed of both paths
+// against the real clips (EpochRecord::val_limb_*), the measure of a model that glides.
 // Output: a bundle directory (model/bundle.h) of text-encoder kind "glove" with the GloVe table
 // (model/glove.h), the train-split feature statistics, the architecture and a provenance line that
 // records the command; plus OUT/checkpoint/ (weights, optimiser state, progress) for --resume.
@@ -54,6 +57,12 @@ struct TrainOptions {
     double lr = 1e-4;
     double weight_decay = 0.01;
     double kl_weight = 1e-5;
+    // Weight of the text path's reconstruction loss (the paper: 1). Not in the paper: below 1, see
+    // the model card. One sentence stands for many motions (every walk, and each walk's mirror
+    // image, whose legs are half a stride apart); decoding a text latent against each of them
+    // teaches the shared decoder their average, a body whose limbs barely move. With a low weight
+    // the decoder learns from the motion path, and the KL terms (--kl-weight) carry the text.
+    double text_rec_weight = 1.0;
     double latent_weight = 1e-5;
     // Not in the paper: each word of a training sentence is dropped with this probability (at least
     // one word is kept), so that the model cannot lean on one word ("ahead") and ignore the verb;
@@ -62,6 +71,36 @@ struct TrainOptions {
     // Not in the paper: each epoch repeats the clips of rare contents up to this many per content
     // (tv::oversample_rare_contents); 0 = every clip once per epoch.
     int min_clips_per_content = 0;
+    // Not in the paper, for a CPU budget of a few thousand steps instead of the paper's ~100k: the
+    // learning rate rises linearly from 0 over the first `warmup_steps` steps and, when
+    // lr_decay_epochs > 0, then follows a cosine from `lr` down to `lr_min` over that many epochs
+    // (counted from epoch 1, so a resumed run continues the same curve), staying at lr_min after.
+    int warmup_steps = 0;
+    int lr_decay_epochs = 0;
+    double lr_min = 0.0;
+    // Not in the paper: weight of a SmoothL1 loss on the frame-to-frame differences of the decoded
+    // normalised features (both paths, valid frame pairs only), each dimension divided by the train
+    // split's std of its differences. Without it a decoder that holds one pose while the root
+    // travels loses little: limb motion is a small part of the position loss.
+    double velocity_weight = 0.0;
+    // Start from the weights of this bundle (same architecture) instead of random ones; the
+    // optimiser state starts fresh. "" = random initialisation.
+    std::string init_from;
+    // Train on these clips only (dataset names, any split) and validate on the same clips; empty =
+    // the train split, validated on the val split. The overfit test uses a handful of clips.
+    std::vector<std::string> only_clips;
+    // Every that many epochs, a copy of the bundle's weights goes to
+    // OUT/checkpoint/snapshots/epoch-N.safetensors, so that an epoch can be chosen on the validation
+    // split afterwards (0 = none).
+    int snapshot_every = 0;
+    // Probability that a training clip is left/right mirrored (the default model's earlier recipe:
+    // 0.5; not in the paper). A walk and its mirror differ only in which leg leads, so the encoder
+    // must find the gait phase to tell them apart; until it does, the decoder learns their average.
+    double mirror_probability = 0.5;
+    // Not in the paper: clips longer than this many frames are trained on a random window of that
+    // length each time they are drawn (0 = whole clips, as the paper). A step costs about the padded
+    // batch length (attention: its square), and the few long clips made the average step 3x dearer.
+    int crop_frames = 0;
     int threads = 1;         // torch intra-op threads
     int vocab_rank = 30000;  // most frequent GloVe words kept in the bundle
     bool float16_weights = true;  // bundle weights stored as F16 (half the size; checked to load)
@@ -76,6 +115,10 @@ struct EpochRecord {
     int epoch = 0;
     double train_loss = 0, train_rec_text = 0, train_rec_motion = 0, train_kl = 0, train_latent = 0;
     double val_loss = 0, val_rec_text = 0, val_rec_motion = 0;
+    // Limb speed (motion/body_stats.h) of the decoded validation clips over that of the real ones:
+    // the motion path decoded from the encoder's mean, the text path from one sample per sentence.
+    double val_limb_motion = 0, val_limb_text = 0;
+    double lr = 0;            // learning rate at the epoch's last step
     double seconds = 0;       // wall time since the start of the run (all sessions)
     long long steps = 0;      // optimiser steps so far
 };

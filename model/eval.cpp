@@ -13,6 +13,7 @@
 #include "model/recognizer.h"
 #include "model/sentences.h"
 #include "model/temos.h"
+#include "motion/body_stats.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/foot_contact.h"
@@ -135,6 +136,153 @@ std::string render_per_content(const std::vector<ContentAccuracy>& rows, bool ma
     return s.str();
 }
 
+// Body statistics of each clip's motions (averaged over them), then over clips.
+BodyRow body_row(const std::string& name, const std::vector<std::vector<const Motion*>>& per_clip) {
+    BodyRow row;
+    row.name = name;
+    for (const auto& motions : per_clip) {
+        BodyRow clip;
+        for (const Motion* m : motions) {
+            const BodyStats b = body_stats(*m);
+            clip.limb_speed += b.limb_speed / motions.size();
+            clip.knee_flexion_deg += b.knee_flexion_deg / motions.size();
+            clip.pelvis_height += b.pelvis_height / motions.size();
+            clip.foot_skating += foot_skating_ratio(*m) / motions.size();
+        }
+        row.limb_speed += clip.limb_speed / per_clip.size();
+        row.knee_flexion_deg += clip.knee_flexion_deg / per_clip.size();
+        row.pelvis_height += clip.pelvis_height / per_clip.size();
+        row.foot_skating += clip.foot_skating / per_clip.size();
+    }
+    return row;
+}
+
+// Mean limb speed of each clip's motions.
+std::vector<double> limb_speeds(const std::vector<std::vector<const Motion*>>& per_clip) {
+    std::vector<double> out;
+    for (const auto& motions : per_clip) {
+        double s = 0;
+        for (const Motion* m : motions) s += body_stats(*m).limb_speed / motions.size();
+        out.push_back(s);
+    }
+    return out;
+}
+
+std::vector<ContentBody> body_per_content(const std::vector<std::string>& contents,
+                                          const std::vector<std::vector<const Motion*>>& real,
+                                          const std::vector<std::vector<const Motion*>>& test,
+                                          const std::vector<std::vector<const Motion*>>& held,
+                                          const std::vector<std::vector<const Motion*>>& motion_path) {
+    const std::vector<double> r = limb_speeds(real), t = limb_speeds(test), h = limb_speeds(held),
+                              m = limb_speeds(motion_path);
+    struct Sums {
+        int clips = 0;
+        double real = 0, test = 0, held = 0, path = 0, knee_diff = 0;
+    };
+    std::map<std::string, Sums> by_label;
+    for (size_t i = 0; i < contents.size(); ++i) {
+        Sums& a = by_label[contents[i]];
+        a.clips += 1;
+        a.real += r[i];
+        a.test += t[i];
+        a.held += h[i];
+        a.path += m[i];
+        a.knee_diff += body_row("", {test[i]}).knee_flexion_deg - body_row("", {real[i]}).knee_flexion_deg;
+    }
+    std::vector<ContentBody> out;
+    for (const auto& [label, a] : by_label) {
+        ContentBody c;
+        c.content = label;
+        c.clips = a.clips;
+        c.real_limb_speed = a.real / a.clips;
+        const double real = std::max(a.real, 1e-9);
+        c.test_ratio = a.test / real;
+        c.held_out_ratio = a.held / real;
+        c.motion_path_ratio = a.path / real;
+        c.test_knee_diff_deg = a.knee_diff / a.clips;
+        out.push_back(c);
+    }
+    return out;
+}
+
+std::string render_body(const EvalReport& r, bool markdown) {
+    std::ostringstream s;
+    const BodyRow& real = r.body[0];
+    const auto ratio = [&](const BodyRow& b) { return b.limb_speed / std::max(real.limb_speed, 1e-9); };
+    char line[512];
+    if (markdown) {
+        s << "| | limb speed (units/s) | / real | knee flexion (deg) | - real | pelvis height (units) | - real | foot "
+             "skating |\n|---|---|---|---|---|---|---|---|\n";
+        for (const auto& b : r.body) {
+            std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %.1f | %+.1f | %.0f | %+.0f | %.3f |\n", b.name.c_str(),
+                          b.limb_speed, ratio(b), b.knee_flexion_deg, b.knee_flexion_deg - real.knee_flexion_deg,
+                          b.pelvis_height, b.pelvis_height - real.pelvis_height, b.foot_skating);
+            s << line;
+        }
+        s << "\n| content | clips | real limb speed | test sentences / real | held-out / real | motion path / real | "
+             "knee flexion - real (deg) |\n|---|---|---|---|---|---|---|\n";
+        for (const auto& c : r.body_per_content) {
+            std::snprintf(line, sizeof line, "| %s | %d | %.0f | %.2f | %.2f | %.2f | %+.1f |\n", c.content.c_str(),
+                          c.clips, c.real_limb_speed, c.test_ratio, c.held_out_ratio, c.motion_path_ratio,
+                          c.test_knee_diff_deg);
+            s << line;
+        }
+        return s.str();
+    }
+    s << "body motion (limb speed: wrists and ankles relative to the root, MMM units/s; ratios and differences "
+         "against the real motions of the same clips and durations):\n";
+    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s\n", "", "limb", "/ real", "knee", "- real",
+                  "pelvis", "- real", "foot");
+    s << line;
+    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s\n", "", "speed", "", "flex.deg", "", "height",
+                  "", "skate");
+    s << line;
+    for (const auto& b : r.body) {
+        std::snprintf(line, sizeof line, "%-44s %8.0f %6.2f %8.1f %+6.1f %8.0f %+6.0f %6.3f\n", b.name.c_str(),
+                      b.limb_speed, ratio(b), b.knee_flexion_deg, b.knee_flexion_deg - real.knee_flexion_deg,
+                      b.pelvis_height, b.pelvis_height - real.pelvis_height, b.foot_skating);
+        s << line;
+    }
+    s << "limb speed per content label (real units/s; test sentences / held-out / motion path over real; knee "
+         "flexion of test sentences - real, deg):\n";
+    for (size_t i = 0; i < r.body_per_content.size(); ++i) {
+        const auto& c = r.body_per_content[i];
+        std::snprintf(line, sizeof line, "  %-20s %3d clips %5.0f %5.2f %5.2f %5.2f %+5.1f%s", c.content.c_str(),
+                      c.clips, c.real_limb_speed, c.test_ratio, c.held_out_ratio, c.motion_path_ratio,
+                      c.test_knee_diff_deg, i % 2 == 1 || i + 1 == r.body_per_content.size() ? "\n" : "   ");
+        s << line;
+    }
+    return s.str();
+}
+
+// The aims of the body-motion columns, as one line.
+std::string body_aims(const EvalReport& r) {
+    const BodyRow& real = r.body[0];
+    const BodyRow& test = r.body[1];
+    const BodyRow& path = r.body[3];
+    double walk = -1, run = -1, lowest = 1e9;
+    std::string lowest_label;
+    for (const auto& c : r.body_per_content) {
+        if (c.content == "walk") walk = c.test_ratio;
+        if (c.content == "run") run = c.test_ratio;
+        if (c.test_ratio < lowest) {
+            lowest = c.test_ratio;
+            lowest_label = c.content;
+        }
+    }
+    const double path_ratio = path.limb_speed / std::max(real.limb_speed, 1e-9);
+    const double knee = test.knee_flexion_deg - real.knee_flexion_deg;
+    const double test_ratio = test.limb_speed / std::max(real.limb_speed, 1e-9);
+    char line[768];
+    std::snprintf(line, sizeof line,
+                  "body checks: limb speed generated/real %.2f overall, walk %s, run %s (>= 0.8), lowest %.2f (%s; >= "
+                  "0.6); motion path %.2f (>= 0.9); knee flexion %+.1f deg (within 5); foot skating %.3f (<= 0.08); "
+                  "diversity ratio to real same-label %s\n",
+                  test_ratio, fmt(walk, 2).c_str(), fmt(run, 2).c_str(), lowest, lowest_label.c_str(), path_ratio, knee,
+                  test.foot_skating, fmt(r.diversity_ratio, 2).c_str());
+    return line;
+}
+
 }  // namespace
 
 EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const std::string&)>& log_fn) {
@@ -167,7 +315,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     };
 
     const int N = o.samples;
-    std::vector<Motion> gt, gen1, held, stat, retr;
+    std::vector<Motion> gt, gen1, held, stat, retr, motion_path;
     std::vector<std::vector<Motion>> samples, held_samples;
     std::vector<std::vector<Motion>> retr_n;  // N random same-label train motions, for reference diversity
     std::vector<std::string> contents;
@@ -192,6 +340,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         held_samples.push_back(model->generate(held_sentence, g));
         held.push_back(held_samples.back()[0]);
         stat.push_back(static_pose(T));
+        motion_path.push_back(model->decode({model->encode_motion(gt.back()).mu}, T)[0]);
         const auto& pool = train_by_content.at(c.content);
         std::vector<Motion> rn;
         for (int s = 0; s < N; ++s) {
@@ -349,6 +498,19 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     add_row("baseline: random same-label train motion", compute_metrics(pairs_of(retr)), skating(retr), accuracy(retr),
             N >= 2 ? mean_of(div_real) : -1);
 
+    const auto singles = [](const std::vector<Motion>& m) {
+        std::vector<std::vector<const Motion*>> out;
+        for (const auto& x : m) out.push_back({&x});
+        return out;
+    };
+    r.body = {body_row("real motions (ground truth)", singles(gt)),
+              body_row("TEMOS, test sentences, all " + n + " samples", sample_ptr),
+              body_row("TEMOS, held-out phrasings, all " + n + " samples", held_ptr),
+              body_row("TEMOS motion path: real encoded, mean decoded", singles(motion_path)),
+              body_row("baseline: static mean pose", singles(stat))};
+    r.body_per_content = body_per_content(contents, singles(gt), sample_ptr, held_ptr, singles(motion_path));
+    if (N >= 2) r.diversity_ratio = mean_of(div) / std::max(mean_of(div_real), 1e-9);
+
     std::ostringstream header;
     header << "temos-viz eval: " << split_name(o.split) << " split, " << clips.size() << " clips (" << frames
            << " frames at 12.5 fps), " << N << " samples per text, seed " << o.seed << "\nmodel: " << model->summary();
@@ -376,10 +538,12 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
                   gen_spread.second, held_spread.first, held_spread.second,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     checks << line;
-    r.table = render_table(r, header.str(), false) + checks.str() + render_per_content(r.per_content, false);
+    checks << body_aims(r);
+    r.table = render_table(r, header.str(), false) + checks.str() + render_per_content(r.per_content, false) +
+              render_body(r, false);
     if (!o.markdown.empty())
         write_file_atomically(o.markdown, render_table(r, header.str(), true) + "\n" + checks.str() + "\n" +
-                                              render_per_content(r.per_content, true));
+                                              render_per_content(r.per_content, true) + "\n" + render_body(r, true));
     return r;
 }
 

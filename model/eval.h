@@ -17,6 +17,12 @@
 //   - diversity: the mean pairwise distance between the N samples of a text (motion/metrics.h),
 //     averaged over texts; the same measure over N random same-label training motions for reference;
 //   - foot skating ratio (motion/foot_contact.h) of generated, real and baseline motions;
+//   - body motion (motion/body_stats.h), overall and per content: limb speed (wrists and ankles
+//     relative to the root) and its ratio generated / real over the same clips and durations, knee
+//     flexion and pelvis height against real; for the test sentences, the held-out phrasings and
+//     the MOTION PATH (each real motion encoded, decoded from the mean: how well the autoencoder
+//     itself reproduces motion). APE of local joints stays small for a body that barely moves, so
+//     these columns are what shows a glide;
 //   - semantic correctness: the action recogniser (model/recognizer.h), trained on the TRAIN split's
 //     real motions (and mirrors), classifies the content label; its accuracy on the real motions of
 //     the split, on motions generated from the test sentences and from the held-out phrasings, and
@@ -59,6 +65,25 @@ struct EvalRow {
     double diversity = -1;   // -1: not applicable
 };
 
+// How much the bodies move and how they stand (motion/body_stats.h), averaged over clips (and over
+// the N samples of each text): the measures that show a motion gliding with still limbs.
+struct BodyRow {
+    std::string name;
+    double limb_speed = 0;         // units / s
+    double knee_flexion_deg = 0;
+    double pelvis_height = 0;      // units
+    double foot_skating = 0;
+};
+
+// Limb speed of one content's clips: real, and generated over real for each path.
+struct ContentBody {
+    std::string content;
+    int clips = 0;
+    double real_limb_speed = 0;
+    double test_ratio = 0, held_out_ratio = 0, motion_path_ratio = 0;  // generated / real limb speed
+    double test_knee_diff_deg = 0;                                       // test sentences - real
+};
+
 // The recogniser's accuracy for the clips of one content label.
 struct ContentAccuracy {
     std::string content;
@@ -69,6 +94,11 @@ struct ContentAccuracy {
 struct EvalReport {
     std::vector<EvalRow> rows;
     std::vector<ContentAccuracy> per_content;  // sorted by label
+    // Real, test sentences (all N), held-out phrasings (all N), the motion path (each real motion
+    // encoded by the motion encoder and decoded from its mean), static mean pose.
+    std::vector<BodyRow> body;
+    std::vector<ContentBody> body_per_content;  // sorted by label
+    double diversity_ratio = -1;               // test sentences' diversity / real same-label diversity
     double real_accuracy = 0;
     double real_foot_skating = 0;
     double recogniser_train_seconds = 0;

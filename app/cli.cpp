@@ -112,6 +112,7 @@ CliParams parse_cli(const std::vector<std::string>& args) {
             if (p.fps_out <= 0 || p.fps_out > 1000) throw InputError("--fps-out: must be within (0, 1000]");
         }
         else if (arg == "--exact") p.exact = true;
+        else if (arg == "--clean-feet") p.clean_feet = true;
         else if (arg == "--render") p.render_path = cur.value(arg);
         else if (arg == "--frames") p.frames_dir = cur.value(arg);
         else if (arg == "--video") p.video_path = cur.value(arg);
@@ -181,6 +182,8 @@ Outputs:
   --features              with .npy: export the 64-d TEMOS features instead of joints
   --fps-out F             glTF/BVH frame rate (e.g. 24, 25, 30)
   --exact                 glTF/BVH: per-joint translations too (reproduces positions exactly)
+  --clean-feet            lock planted feet in place (two-bone IK on the legs) before rendering and
+                          export; off by default, so raw model output is what you see. glTF records it
   --render FILE.png       a still image
   --frames DIR            every frame as a numbered PNG
   --video FILE.mp4        a video through ffmpeg (when installed)

@@ -48,6 +48,7 @@ struct CliParams {
     bool export_features = false;
     double fps_out = 0.0;     // 0: the motion's own rate (glTF/BVH); NPY joints are always 100 fps
     bool exact = false;       // glTF/BVH: per-joint translations too
+    bool clean_feet = false;  // --clean-feet: lock planted feet (motion/foot_cleanup.h) before any output
     std::string render_path;
     std::string frames_dir;
     std::string video_path;

@@ -4,6 +4,7 @@
 
 #include "app/commands.h"
 #include "motion/error.h"
+#include "motion/foot_cleanup.h"
 #include "motion/import.h"
 #include "motion/motion_info.h"
 
@@ -19,6 +20,13 @@ std::vector<Motion> gather_motions(const CliParams& params) {
         std::vector<Motion> generated = generate_motions(params);
         motions.insert(motions.end(), generated.begin(), generated.end());
     }
+    if (params.clean_feet)
+        for (Motion& m : motions) {
+            FootCleanupReport report;
+            m = clean_feet(m, {}, &report);
+            std::fprintf(stderr, "clean-feet: %s: %d plants, %d leg-frames locked, largest correction %.1f cm\n",
+                         m.label.c_str(), report.plants, report.locked_frames, report.max_shift / 10.0);
+        }
     return motions;
 }
 

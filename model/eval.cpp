@@ -16,6 +16,7 @@
 #include "motion/body_stats.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/foot_cleanup.h"
 #include "motion/foot_contact.h"
 
 namespace tv {
@@ -148,11 +149,13 @@ BodyRow body_row(const std::string& name, const std::vector<std::vector<const Mo
             clip.knee_flexion_deg += b.knee_flexion_deg / motions.size();
             clip.pelvis_height += b.pelvis_height / motions.size();
             clip.foot_skating += foot_skating_ratio(*m) / motions.size();
+            clip.foot_skating_cleaned += foot_skating_ratio(clean_feet(*m)) / motions.size();
         }
         row.limb_speed += clip.limb_speed / per_clip.size();
         row.knee_flexion_deg += clip.knee_flexion_deg / per_clip.size();
         row.pelvis_height += clip.pelvis_height / per_clip.size();
         row.foot_skating += clip.foot_skating / per_clip.size();
+        row.foot_skating_cleaned += clip.foot_skating_cleaned / per_clip.size();
     }
     return row;
 }
@@ -212,11 +215,12 @@ std::string render_body(const EvalReport& r, bool markdown) {
     char line[512];
     if (markdown) {
         s << "| | limb speed (units/s) | / real | knee flexion (deg) | - real | pelvis height (units) | - real | foot "
-             "skating |\n|---|---|---|---|---|---|---|---|\n";
+             "skating | with --clean-feet |\n|---|---|---|---|---|---|---|---|---|\n";
         for (const auto& b : r.body) {
-            std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %.1f | %+.1f | %.0f | %+.0f | %.3f |\n", b.name.c_str(),
-                          b.limb_speed, ratio(b), b.knee_flexion_deg, b.knee_flexion_deg - real.knee_flexion_deg,
-                          b.pelvis_height, b.pelvis_height - real.pelvis_height, b.foot_skating);
+            std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %.1f | %+.1f | %.0f | %+.0f | %.3f | %.3f |\n",
+                          b.name.c_str(), b.limb_speed, ratio(b), b.knee_flexion_deg,
+                          b.knee_flexion_deg - real.knee_flexion_deg, b.pelvis_height,
+                          b.pelvis_height - real.pelvis_height, b.foot_skating, b.foot_skating_cleaned);
             s << line;
         }
         s << "\n| content | clips | real limb speed | test sentences / real | held-out / real | motion path / real | "
@@ -231,16 +235,16 @@ std::string render_body(const EvalReport& r, bool markdown) {
     }
     s << "body motion (limb speed: wrists and ankles relative to the root, MMM units/s; ratios and differences "
          "against the real motions of the same clips and durations):\n";
-    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s\n", "", "limb", "/ real", "knee", "- real",
-                  "pelvis", "- real", "foot");
+    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s %8s\n", "", "limb", "/ real", "knee", "- real",
+                  "pelvis", "- real", "foot", "cleaned");
     s << line;
-    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s\n", "", "speed", "", "flex.deg", "", "height",
-                  "", "skate");
+    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s %8s\n", "", "speed", "", "flex.deg", "",
+                  "height", "", "skate", "skate");
     s << line;
     for (const auto& b : r.body) {
-        std::snprintf(line, sizeof line, "%-44s %8.0f %6.2f %8.1f %+6.1f %8.0f %+6.0f %6.3f\n", b.name.c_str(),
+        std::snprintf(line, sizeof line, "%-44s %8.0f %6.2f %8.1f %+6.1f %8.0f %+6.0f %6.3f %8.3f\n", b.name.c_str(),
                       b.limb_speed, ratio(b), b.knee_flexion_deg, b.knee_flexion_deg - real.knee_flexion_deg,
-                      b.pelvis_height, b.pelvis_height - real.pelvis_height, b.foot_skating);
+                      b.pelvis_height, b.pelvis_height - real.pelvis_height, b.foot_skating, b.foot_skating_cleaned);
         s << line;
     }
     s << "limb speed per content label (real units/s; test sentences / held-out / motion path over real; knee "
@@ -276,10 +280,10 @@ std::string body_aims(const EvalReport& r) {
     char line[768];
     std::snprintf(line, sizeof line,
                   "body checks: limb speed generated/real %.2f overall, walk %s, run %s (>= 0.8), lowest %.2f (%s; >= "
-                  "0.6); motion path %.2f (>= 0.9); knee flexion %+.1f deg (within 5); foot skating %.3f (<= 0.08); "
-                  "diversity ratio to real same-label %s\n",
+                  "0.6); motion path %.2f (>= 0.9); knee flexion %+.1f deg (within 5); foot skating %.3f (<= 0.08; "
+                  "%.3f with --clean-feet); diversity ratio to real same-label %s\n",
                   test_ratio, fmt(walk, 2).c_str(), fmt(run, 2).c_str(), lowest, lowest_label.c_str(), path_ratio, knee,
-                  test.foot_skating, fmt(r.diversity_ratio, 2).c_str());
+                  test.foot_skating, test.foot_skating_cleaned, fmt(r.diversity_ratio, 2).c_str());
     return line;
 }
 

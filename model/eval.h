@@ -73,6 +73,7 @@ struct BodyRow {
     double knee_flexion_deg = 0;
     double pelvis_height = 0;      // units
     double foot_skating = 0;
+    double foot_skating_cleaned = 0;  // after tv::clean_feet (the --clean-feet option)
 };
 
 // Limb speed of one content's clips: real, and generated over real for each path.

@@ -354,6 +354,7 @@ void add_animation(tinygltf::Model& model, BufferWriter& writer, const Motion& s
     extras["source"] = text_value(source.provenance.source);
     extras["label"] = text_value(source.label);
     extras["exact"] = tinygltf::Value(solved.exact());
+    extras["feet_cleaned"] = tinygltf::Value(source.provenance.feet_cleaned);
     anim.extras = tinygltf::Value(extras);
     model.animations.push_back(anim);
 }

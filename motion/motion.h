@@ -28,6 +28,8 @@ struct MotionProvenance {
     // so --info can report the source duration as its header states it (source_frames / source_fps).
     double source_fps = 0.0;
     long long source_frames = 0;
+    // Planted feet locked by tv::clean_feet (motion/foot_cleanup.h); exports record it.
+    bool feet_cleaned = false;
 };
 
 struct Motion {

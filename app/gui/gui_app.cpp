@@ -54,6 +54,7 @@
 #include "model/temos.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "motion/foot_cleanup.h"
 #include "motion/format.h"
 #include "motion/import.h"
 #include "renderer/scene_renderer.h"
@@ -253,6 +254,7 @@ struct GuiApp::Impl {
     std::map<int, SceneMotion> prepared;
     int prepared_version = -1;
     SceneOptions scene_options;
+    bool clean_feet_on = false;
 
     // Messages.
     std::string error_message;
@@ -316,6 +318,7 @@ struct GuiApp::Impl {
         scene_options.layout = s.layout_row ? SceneLayout::kRow : SceneLayout::kOverlay;
         scene_options.foot_contact = s.show_contacts;
         scene_options.trajectory = s.show_trajectory;
+        clean_feet_on = s.clean_feet;
         camera.mode = s.follow_root ? CameraMode::kFollow : CameraMode::kAuto;
         timeline.set_speed(s.speed);
         timeline.set_loop(s.loop);
@@ -397,6 +400,7 @@ struct GuiApp::Impl {
         settings.request = current_request();
         settings.layout_row = scene_options.layout == SceneLayout::kRow;
         settings.show_contacts = scene_options.foot_contact;
+        settings.clean_feet = clean_feet_on;
         settings.show_trajectory = scene_options.trajectory;
         settings.follow_root = camera.mode == CameraMode::kFollow;
         settings.speed = timeline.speed();
@@ -771,7 +775,7 @@ struct GuiApp::Impl {
 
     void request_export(const std::string& path) {
         std::vector<Motion> motions;
-        for (int i : samples.selected_indices()) motions.push_back(samples[i].motion);
+        for (int i : samples.selected_indices()) motions.push_back(shown_motion(samples[i].motion));
         if (motions.empty()) {
             set_error("nothing to export: tick the samples to export in the Samples list");
             return;
@@ -818,13 +822,22 @@ struct GuiApp::Impl {
     // ----------------------------------------------------------------------------------------
     void samples_changed() { ++samples_version; }
 
+    // What the viewport draws and export writes: the sample, with its planted feet locked when
+    // "Clean feet" is on (the samples themselves stay raw model output).
+    Motion shown_motion(const Motion& m) const { return clean_feet_on ? clean_feet(m) : m; }
+    void set_clean_feet(bool on) {
+        clean_feet_on = on;
+        prepared.clear();
+        samples_changed();
+    }
+
     Scene build_scene() {
         if (prepared_version != samples_version) {
             std::map<int, SceneMotion> next;
             for (const Sample& s : samples.all()) {
                 auto it = prepared.find(s.id);
                 if (it != prepared.end()) next.emplace(s.id, std::move(it->second));
-                else if (s.motion.frames() > 0) next.emplace(s.id, prepare_scene_motion(s.motion));
+                else if (s.motion.frames() > 0) next.emplace(s.id, prepare_scene_motion(shown_motion(s.motion)));
             }
             prepared = std::move(next);
             prepared_version = samples_version;
@@ -908,6 +921,8 @@ struct GuiApp::Impl {
             bool follow = camera.mode == CameraMode::kFollow;
             if (ImGui::MenuItem("Follow the root", "F", &follow)) set_follow(follow);
             ImGui::MenuItem("Foot contacts", "C", &scene_options.foot_contact);
+            bool clean = clean_feet_on;
+            if (ImGui::MenuItem("Clean feet (lock planted feet)", nullptr, &clean)) set_clean_feet(clean);
             ImGui::MenuItem("Trajectories", "T", &scene_options.trajectory);
             ImGui::MenuItem("Ground grid", nullptr, &scene_options.grid);
             ImGui::MenuItem("Labels", nullptr, &scene_options.labels);
@@ -1212,6 +1227,12 @@ struct GuiApp::Impl {
         if (ImGui::Checkbox("Follow", &follow)) set_follow(follow);
         ImGui::SameLine();
         ImGui::Checkbox("Contacts", &scene_options.foot_contact);
+        ImGui::SameLine();
+        bool clean = clean_feet_on;
+        if (ImGui::Checkbox("Clean feet", &clean)) set_clean_feet(clean);
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("Lock planted feet in place (two-bone IK on the legs); shown and exported.\n"
+                              "Off: the raw model output.");
         ImGui::SameLine();
         ImGui::Checkbox("Paths", &scene_options.trajectory);
         ImGui::SameLine(0, 18);

@@ -43,6 +43,7 @@ std::string settings_to_json(const GuiSettings& s) {
     j["layout_row"] = s.layout_row;
     j["follow_root"] = s.follow_root;
     j["show_contacts"] = s.show_contacts;
+    j["clean_feet"] = s.clean_feet;
     j["show_trajectory"] = s.show_trajectory;
     j["speed"] = s.speed;
     j["loop"] = s.loop;
@@ -77,6 +78,7 @@ GuiSettings settings_from_json(const std::string& text, std::string* error) {
     read(j, "layout_row", s.layout_row);
     read(j, "follow_root", s.follow_root);
     read(j, "show_contacts", s.show_contacts);
+    read(j, "clean_feet", s.clean_feet);
     read(j, "show_trajectory", s.show_trajectory);
     read(j, "speed", s.speed);
     read(j, "loop", s.loop);

@@ -18,6 +18,7 @@ struct GuiSettings {
     bool layout_row = false;      // samples side by side instead of overlaid
     bool follow_root = false;
     bool show_contacts = true;
+    bool clean_feet = false;  // viewport "Clean feet": planted feet locked (display and export)
     bool show_trajectory = true;
     float speed = 1.0f;
     bool loop = true;

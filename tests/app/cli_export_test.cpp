@@ -98,6 +98,28 @@ TEST_F(CliExport, GltfKindsFromTheCommandLine) {
     expect_valid_gltf(dir + "/b.gltf");
 }
 
+TEST_F(CliExport, CleanFeetIsRecordedInTheGltfAndLeavesTheRestOfTheBody) {
+    std::string out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --clean-feet --export " + dir + "/clean.gltf", &out), 0) << out;
+    EXPECT_NE(out.find("clean-feet:"), std::string::npos) << out;
+    EXPECT_NE(read_file(dir + "/clean.gltf").find("\"feet_cleaned\": true"), std::string::npos);
+    ASSERT_EQ(run_headless("--motion " + clip + " --export " + dir + "/raw.gltf", &out), 0) << out;
+    EXPECT_NE(read_file(dir + "/raw.gltf").find("\"feet_cleaned\": false"), std::string::npos);
+    // The NPY of the cleaned motion differs from the raw one only in the leg joints below the hips.
+    ASSERT_EQ(run_headless("--motion " + clip + " --clean-feet --export " + dir + "/clean.npy", &out), 0) << out;
+    ASSERT_EQ(run_headless("--motion " + clip + " --export " + dir + "/raw.npy", &out), 0) << out;
+    const NpyArray a = read_npy_file(dir + "/raw.npy"), b = read_npy_file(dir + "/clean.npy");
+    ASSERT_EQ(a.shape, b.shape);
+    const auto& ra = a.data;
+    const auto& rb = b.data;
+    for (size_t i = 0; i < ra.size(); ++i) {
+        const int joint = static_cast<int>(i / 3 % kNumJoints);
+        const bool lower_leg = joint == kLK || joint == kLA || joint == kLMrot || joint == kLF || joint == kRK ||
+                               joint == kRA || joint == kRMrot || joint == kRF;
+        if (!lower_leg) ASSERT_EQ(ra[i], rb[i]) << "joint " << joint;
+    }
+}
+
 TEST_F(CliExport, BvhOnePerMotion) {
     std::string out;
     ASSERT_EQ(run_headless("--motion " + clip + " --export " + dir + "/one.bvh", &out), 0) << out;

@@ -35,6 +35,8 @@ const char* kTrainUsage =
     "  --kl-weight W       weight of each of the four KL terms (default 1e-5, the paper's)\n"
     "  --mirror P          mirror each training clip left/right with probability P (default 0.5)\n"
     "  --crop N            train clips longer than N frames on a random N-frame window (default 0: whole)\n"
+    "  --phase-align       start walks, runs and waves at one point of their cycle (left foot ahead,\n"
+    "                      waving hand outermost); needed for limbs that step and wave\n"
     "  --warmup-steps N    raise the learning rate linearly from 0 over the first N steps (default 0)\n"
     "  --lr-decay-epochs E then lower it along a cosine to --lr-min over E epochs (default 0: constant)\n"
     "  --lr-min X          the learning rate at the end of the cosine (default 0)\n"
@@ -214,6 +216,8 @@ int run_train(const std::vector<std::string>& args) {
             o.mirror_probability = r.real(a, 0.0, 1.0);
         } else if (a == "--crop") {
             o.crop_frames = static_cast<int>(r.integer(a, 0, 5000));
+        } else if (a == "--phase-align") {
+            o.phase_align = true;
         } else if (a == "--warmup-steps") {
             o.warmup_steps = static_cast<int>(r.integer(a, 0, 100000000));
         } else if (a == "--lr-decay-epochs") {

@@ -447,4 +447,28 @@ MotionDataset load_or_build_dataset(const std::string& data, const std::string& 
     return ds;
 }
 
+std::vector<int> cycle_start_frames(const Features& f, const std::string& content) {
+    const auto coordinate = [](int joint, int axis) { return kFeatLocalJoints + 3 * (joint - 1) + axis; };
+    std::vector<double> signal(static_cast<size_t>(f.frames));
+    double min_range = 0;
+    if (content.rfind("walk", 0) == 0 || content == "run" || content == "dash") {
+        for (int t = 0; t < f.frames; ++t) signal[t] = f.at(t, coordinate(kLA, 2)) - f.at(t, coordinate(kRA, 2));
+        min_range = 300;
+    } else if (content.rfind("wave-", 0) == 0) {
+        const int wrist = content == "wave-right-hand" ? kRW : kLW;
+        for (int t = 0; t < f.frames; ++t) signal[t] = f.at(t, coordinate(wrist, 0));
+        min_range = 60;
+    } else {
+        return {};
+    }
+    std::vector<int> starts;
+    if (f.frames < 3) return starts;
+    const auto [lo, hi] = std::minmax_element(signal.begin(), signal.end());
+    if (*hi - *lo < min_range) return starts;
+    const double top = *lo + 0.7 * (*hi - *lo);
+    for (int t = 1; t + 1 < f.frames; ++t)
+        if (signal[t] >= signal[t - 1] && signal[t] > signal[t + 1] && signal[t] > top) starts.push_back(t);
+    return starts;
+}
+
 }  // namespace tv

@@ -73,6 +73,18 @@ struct MotionDataset {
 std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::vector<int>& clips, int min_per_content,
                                           std::mt19937_64& rng);
 
+// Frames where a periodic motion is at the same point of its cycle, in the body's heading frame:
+//   walks (every direction and turn), runs, dashes: where the left foot is furthest ahead of the
+//     right one, the local maxima of (left ankle z' - right ankle z'), when its range exceeds 300
+//     units (a stride);
+//   hand waves: the local maxima of the waving wrist's x' (the left one for both hands), when its
+//     range exceeds 60 units;
+// only maxima in the top 30 % of the range count. Other contents, and clips without such a cycle,
+// give none. Training windows that start there all begin at the same point of the cycle
+// (TrainOptions::phase_align). `content` is the label that goes with `features` (mirror_content
+// for the mirrored clip).
+std::vector<int> cycle_start_frames(const Features& features, const std::string& content);
+
 // The split of one group under the rule above, given its rank within its (dataset, content).
 Split split_for_rank(int rank);
 // The split's ordering key: FNV-1a's xor-then-multiply by the 64-bit FNV prime 1099511628211, but

@@ -114,10 +114,20 @@ struct Sample {
     int frames = 0;
 };
 
-// A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it.
-Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng) {
+// A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it. With
+// `starts` (phase-aligned training), the clip or window begins at one of those frames, drawn at
+// random among those that leave at least 10 frames.
+Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
+                   const std::vector<int>& starts = {}) {
     Sample s{f, std::move(word_ids), 0, f->frames};
-    if (crop_frames > 0 && f->frames > crop_frames) {
+    std::vector<int> usable;
+    for (int t : starts)
+        if (t <= f->frames - 10) usable.push_back(t);
+    if (!usable.empty()) {
+        s.start = usable[std::uniform_int_distribution<size_t>(0, usable.size() - 1)(rng)];
+        s.frames = f->frames - s.start;
+        if (crop_frames > 0) s.frames = std::min(s.frames, crop_frames);
+    } else if (crop_frames > 0 && f->frames > crop_frames) {
         s.start = std::uniform_int_distribution<int>(0, f->frames - crop_frames)(rng);
         s.frames = crop_frames;
     }
@@ -465,6 +475,19 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
         o.only_clips.empty() ? ds.split_indices(Split::kTrain) : named_clips(ds, o.only_clips);
     const std::vector<int> val_clips = o.only_clips.empty() ? ds.split_indices(Split::kVal) : train_clips;
     const torch::Tensor velocity_inv_std = velocity_inverse_std(ds, train_clips);
+    // Phase-aligned starts per clip (and per mirrored clip), when asked.
+    std::vector<std::vector<int>> cycle_starts(ds.clips.size()), cycle_starts_mirrored(ds.clips.size());
+    if (o.phase_align) {
+        size_t aligned = 0;
+        for (int i : train_clips) {
+            const DatasetClip& c = ds.clips[i];
+            cycle_starts[i] = cycle_start_frames(c.features, c.content);
+            cycle_starts_mirrored[i] = cycle_start_frames(c.mirrored, mirror_content(c.content));
+            aligned += !cycle_starts[i].empty();
+        }
+        log("phase alignment: " + std::to_string(aligned) + " of " + std::to_string(train_clips.size()) +
+            " training clips walk, run or wave; they start at one point of their cycle");
+    }
     {
         std::ostringstream s;
         const auto frames_of = [&](const std::vector<int>& clips) {
@@ -630,7 +653,8 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
                 const std::vector<int> ids =
                     encode_ids(table, random_sentence(content, c.style, PhrasingSet::kTrain, rng));
                 samples.push_back(
-                    make_sample(mirror ? &c.mirrored : &c.features, drop_words(ids, o.word_dropout, rng), o.crop_frames, rng));
+                    make_sample(mirror ? &c.mirrored : &c.features, drop_words(ids, o.word_dropout, rng), o.crop_frames, rng,
+                                mirror ? cycle_starts_mirrored[i] : cycle_starts[i]));
             }
             const Batch batch = make_batch(samples, ds.stats, table_tensor);
             set_learning_rate(optimizer, learning_rate_at(o, steps, batches_per_epoch));

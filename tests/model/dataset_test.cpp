@@ -2,6 +2,7 @@
 // Bandai Namco data when it is available (labels, lengths, statistics, mirrors).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -176,6 +177,41 @@ TEST(Dataset, BandaiOneBuildsAndCaches) {
     }
     EXPECT_THROW(load_dataset_cache(cache), InputError);
     EXPECT_EQ(load_or_build_dataset(folder, cache, {}).clips.size(), 174u);
+}
+
+TEST(Dataset, CycleStartsOfWalksAreTheStridesWithTheLeftFootAhead) {
+    const std::string folder = bandai_folder(1);
+    TV_REQUIRE_DATA(folder, "Bandai Namco dataset 1");
+    constexpr int kLeftZ = kFeatLocalJoints + 3 * (kLA - 1) + 2, kRightZ = kFeatLocalJoints + 3 * (kRA - 1) + 2;
+    const MotionDataset ds = build_dataset({folder});
+    int walks = 0;
+    for (const auto& c : ds.clips) {
+        const std::vector<int> starts = cycle_start_frames(c.features, c.content);
+        if (c.content == "bow" || c.content == "respond") EXPECT_TRUE(starts.empty()) << c.name;
+        if (c.content != "walk" || c.features.frames < 60) continue;
+        ++walks;
+        // One start per stride (left foot to left foot): the median gap between starts is 8 to 26
+        // frames, 0.6 to 2.1 s (sad and proud walks are slow, single gaps vary more), and at every
+        // start the left ankle leads the right one by 10 cm or more.
+        ASSERT_GE(starts.size(), 3u) << c.name;
+        std::vector<int> gaps;
+        for (size_t k = 1; k < starts.size(); ++k) gaps.push_back(starts[k] - starts[k - 1]);
+        std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+        EXPECT_GE(gaps[gaps.size() / 2], 8) << c.name;
+        EXPECT_LE(gaps[gaps.size() / 2], 26) << c.name;
+        for (int t : starts) EXPECT_GT(c.features.at(t, kLeftZ) - c.features.at(t, kRightZ), 100.0f) << c.name << " " << t;
+    }
+    EXPECT_GT(walks, 10);
+}
+
+TEST(Dataset, CycleStartsOfWavesAreTheWavingHandsOutermostFrames) {
+    // The right wrist swings sideways (x') with a period of 8 frames and an amplitude of 100 units.
+    Features f = make_features(40);
+    constexpr int kRightWristX = kFeatLocalJoints + 3 * (kRW - 1);
+    for (int t = 0; t < f.frames; ++t) f.at(t, kRightWristX) = 300.0f + 100.0f * std::sin(2.0 * M_PI * (t - 2) / 8.0);
+    EXPECT_EQ(cycle_start_frames(f, "wave-right-hand"), (std::vector<int>{4, 12, 20, 28, 36}));
+    EXPECT_TRUE(cycle_start_frames(f, "wave-left-hand").empty());  // the left wrist does not move
+    EXPECT_TRUE(cycle_start_frames(f, "bow").empty());
 }
 
 }  // namespace

@@ -589,7 +589,8 @@ TrainResult train_temos(const TrainOptions& opts, const std::function<void(const
     auto last_line = Clock::now();
     auto last_ckpt = Clock::now();
     std::string provenance_base = "trained by temos-viz train on the Bandai Namco Research Motion Dataset (" +
-                                  std::to_string(train_clips.size()) + " train clips + mirrors)";
+                                  std::to_string(train_clips.size()) + " train clips" +
+                                  (o.mirror_probability > 0 ? " + mirrors)" : ")");
     if (!o.command_line.empty()) provenance_base += "; command: " + o.command_line;
 
     const auto save_snapshot = [&](int epoch) {

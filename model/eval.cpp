@@ -137,10 +137,9 @@ std::string render_per_content(const std::vector<ContentAccuracy>& rows, bool ma
     return s.str();
 }
 
-// Body statistics of each clip's motions (averaged over them), then over clips.
-BodyRow body_row(const std::string& name, const std::vector<std::vector<const Motion*>>& per_clip) {
-    BodyRow row;
-    row.name = name;
+// Body statistics of each clip, averaged over its motions (the N samples of a text, or one motion).
+std::vector<BodyRow> clip_body_rows(const std::vector<std::vector<const Motion*>>& per_clip) {
+    std::vector<BodyRow> rows;
     for (const auto& motions : per_clip) {
         BodyRow clip;
         for (const Motion* m : motions) {
@@ -151,33 +150,29 @@ BodyRow body_row(const std::string& name, const std::vector<std::vector<const Mo
             clip.foot_skating += foot_skating_ratio(*m) / motions.size();
             clip.foot_skating_cleaned += foot_skating_ratio(clean_feet(*m)) / motions.size();
         }
-        row.limb_speed += clip.limb_speed / per_clip.size();
-        row.knee_flexion_deg += clip.knee_flexion_deg / per_clip.size();
-        row.pelvis_height += clip.pelvis_height / per_clip.size();
-        row.foot_skating += clip.foot_skating / per_clip.size();
-        row.foot_skating_cleaned += clip.foot_skating_cleaned / per_clip.size();
+        rows.push_back(clip);
+    }
+    return rows;
+}
+
+// The mean of the clips' rows.
+BodyRow mean_body_row(const std::string& name, const std::vector<BodyRow>& clips) {
+    BodyRow row;
+    row.name = name;
+    for (const BodyRow& clip : clips) {
+        row.limb_speed += clip.limb_speed / clips.size();
+        row.knee_flexion_deg += clip.knee_flexion_deg / clips.size();
+        row.pelvis_height += clip.pelvis_height / clips.size();
+        row.foot_skating += clip.foot_skating / clips.size();
+        row.foot_skating_cleaned += clip.foot_skating_cleaned / clips.size();
     }
     return row;
 }
 
-// Mean limb speed of each clip's motions.
-std::vector<double> limb_speeds(const std::vector<std::vector<const Motion*>>& per_clip) {
-    std::vector<double> out;
-    for (const auto& motions : per_clip) {
-        double s = 0;
-        for (const Motion* m : motions) s += body_stats(*m).limb_speed / motions.size();
-        out.push_back(s);
-    }
-    return out;
-}
-
-std::vector<ContentBody> body_per_content(const std::vector<std::string>& contents,
-                                          const std::vector<std::vector<const Motion*>>& real,
-                                          const std::vector<std::vector<const Motion*>>& test,
-                                          const std::vector<std::vector<const Motion*>>& held,
-                                          const std::vector<std::vector<const Motion*>>& motion_path) {
-    const std::vector<double> r = limb_speeds(real), t = limb_speeds(test), h = limb_speeds(held),
-                              m = limb_speeds(motion_path);
+// Per content label, from the clips' rows of each set (all in clip order).
+std::vector<ContentBody> body_per_content(const std::vector<std::string>& contents, const std::vector<BodyRow>& real,
+                                          const std::vector<BodyRow>& test, const std::vector<BodyRow>& held,
+                                          const std::vector<BodyRow>& motion_path) {
     struct Sums {
         int clips = 0;
         double real = 0, test = 0, held = 0, path = 0, knee_diff = 0;
@@ -186,11 +181,11 @@ std::vector<ContentBody> body_per_content(const std::vector<std::string>& conten
     for (size_t i = 0; i < contents.size(); ++i) {
         Sums& a = by_label[contents[i]];
         a.clips += 1;
-        a.real += r[i];
-        a.test += t[i];
-        a.held += h[i];
-        a.path += m[i];
-        a.knee_diff += body_row("", {test[i]}).knee_flexion_deg - body_row("", {real[i]}).knee_flexion_deg;
+        a.real += real[i].limb_speed;
+        a.test += test[i].limb_speed;
+        a.held += held[i].limb_speed;
+        a.path += motion_path[i].limb_speed;
+        a.knee_diff += test[i].knee_flexion_deg - real[i].knee_flexion_deg;
     }
     std::vector<ContentBody> out;
     for (const auto& [label, a] : by_label) {
@@ -198,10 +193,10 @@ std::vector<ContentBody> body_per_content(const std::vector<std::string>& conten
         c.content = label;
         c.clips = a.clips;
         c.real_limb_speed = a.real / a.clips;
-        const double real = std::max(a.real, 1e-9);
-        c.test_ratio = a.test / real;
-        c.held_out_ratio = a.held / real;
-        c.motion_path_ratio = a.path / real;
+        const double real_speed = std::max(a.real, 1e-9);
+        c.test_ratio = a.test / real_speed;
+        c.held_out_ratio = a.held / real_speed;
+        c.motion_path_ratio = a.path / real_speed;
         c.test_knee_diff_deg = a.knee_diff / a.clips;
         out.push_back(c);
     }
@@ -507,12 +502,14 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         for (const auto& x : m) out.push_back({&x});
         return out;
     };
-    r.body = {body_row("real motions (ground truth)", singles(gt)),
-              body_row("TEMOS, test sentences, all " + n + " samples", sample_ptr),
-              body_row("TEMOS, held-out phrasings, all " + n + " samples", held_ptr),
-              body_row("TEMOS motion path: real encoded, mean decoded", singles(motion_path)),
-              body_row("baseline: static mean pose", singles(stat))};
-    r.body_per_content = body_per_content(contents, singles(gt), sample_ptr, held_ptr, singles(motion_path));
+    const std::vector<BodyRow> real_body = clip_body_rows(singles(gt)), test_body = clip_body_rows(sample_ptr),
+                               held_body = clip_body_rows(held_ptr), path_body = clip_body_rows(singles(motion_path));
+    r.body = {mean_body_row("real motions (ground truth)", real_body),
+              mean_body_row("TEMOS, test sentences, all " + n + " samples", test_body),
+              mean_body_row("TEMOS, held-out phrasings, all " + n + " samples", held_body),
+              mean_body_row("TEMOS motion path: real encoded, mean decoded", path_body),
+              mean_body_row("baseline: static mean pose", clip_body_rows(singles(stat)))};
+    r.body_per_content = body_per_content(contents, real_body, test_body, held_body, path_body);
     if (N >= 2) r.diversity_ratio = mean_of(div) / std::max(mean_of(div_real), 1e-9);
 
     std::ostringstream header;

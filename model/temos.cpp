@@ -241,19 +241,9 @@ std::unique_ptr<Temos> Temos::load(const std::string& dir, const TemosParams& pa
                               "motiondecoder.sequence_pos_encoding.", "textencoder.text_model.embeddings.position_ids"};
     check_tensors(impl->bundle.weights, specs, check);
 
-    auto copy_into = [&](const std::string& name, torch::Tensor& target) {
-        const TensorInfo& info = impl->bundle.weights.at(name);
-        TORCH_CHECK(target.is_contiguous() && target.scalar_type() == torch::kFloat32, "parameter ", name);
-        if (info.dtype == DType::kF32) {
-            std::memcpy(target.data_ptr<float>(), impl->bundle.weights.data(info), info.nbytes());
-        } else {
-            auto values = impl->bundle.weights.to_float32(info);
-            std::memcpy(target.data_ptr<float>(), values.data(), values.size() * sizeof(float));
-        }
-    };
-    for (auto& p : impl->net->named_parameters()) copy_into(p.key(), p.value());
+    for (auto& p : impl->net->named_parameters()) net::copy_bundle_tensor(impl->bundle.weights, p.key(), p.value());
     for (auto& b : impl->net->named_buffers())
-        if (impl->bundle.weights.find(b.key())) copy_into(b.key(), b.value());
+        if (impl->bundle.weights.find(b.key())) net::copy_bundle_tensor(impl->bundle.weights, b.key(), b.value());
 
     if (hooks.load_backbone_files) hooks.load_backbone_files(*impl->net->textencoder->text_model, impl->bundle);
     if (params.bf16_text_encoder) impl->net->textencoder->text_model->set_bf16(true);

@@ -2,6 +2,7 @@
 #include "model/temos_net_torch.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -28,6 +29,17 @@ torch::Tensor positional_encoding_table(int64_t rows, int64_t d) {
                   torch::cos(position * div_term));
     cache[{rows, d}] = pe;
     return pe;
+}
+
+void copy_bundle_tensor(const SafeTensors& weights, const std::string& name, torch::Tensor& target) {
+    const TensorInfo& info = weights.at(name);
+    TORCH_CHECK(target.is_contiguous() && target.scalar_type() == torch::kFloat32, "parameter ", name);
+    if (info.dtype == DType::kF32) {
+        std::memcpy(target.data_ptr<float>(), weights.data(info), info.nbytes());
+    } else {
+        const std::vector<float> values = weights.to_float32(info);
+        std::memcpy(target.data_ptr<float>(), values.data(), values.size() * sizeof(float));
+    }
 }
 
 torch::Tensor lengths_to_valid(const torch::Tensor& lengths, int64_t max_len) {

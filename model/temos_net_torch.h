@@ -229,6 +229,10 @@ public:
 };
 TORCH_MODULE(TemosNet);
 
+// Copies the bundle tensor `name` (float32, or float16/bf16 widened) into `target`, a contiguous
+// float32 parameter or buffer of the same number of elements (checked by the caller).
+void copy_bundle_tensor(const SafeTensors& weights, const std::string& name, torch::Tensor& target);
+
 // valid [B, T_max] from lengths (int64 [B]).
 torch::Tensor lengths_to_valid(const torch::Tensor& lengths, int64_t max_len);
 

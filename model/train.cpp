@@ -338,14 +338,12 @@ void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
         throw InputError("--init: " + o.init_from + " has layers " + std::to_string(a.num_layers) + ", latent " +
                          std::to_string(a.latent_dim) + ", ff " + std::to_string(a.ff_size) + ", heads " +
                          std::to_string(a.num_heads) + ", unlike the options");
-    torch::NoGradGuard no_grad;
     for (auto& p : model.named_parameters(true)) {
         const TensorInfo* info = bundle.weights.find(p.key());
         if (!info) throw InputError("--init: " + o.init_from + " has no tensor '" + p.key() + "'");
-        const std::vector<float> values = bundle.weights.to_float32(*info);
-        if (static_cast<int64_t>(values.size()) != p.value().numel())
+        if (info->numel() != p.value().numel())
             throw InputError("--init: " + o.init_from + ": tensor '" + p.key() + "' has the wrong shape");
-        p.value().copy_(torch::from_blob(const_cast<float*>(values.data()), p.value().sizes(), torch::kFloat32));
+        net::copy_bundle_tensor(bundle.weights, p.key(), p.value());
     }
 }
 

@@ -4,8 +4,9 @@ project(temos_viz LANGUAGES C CXX)
 # temos-viz: a native TEMOS re-implementation with an OpenGL viewer.
 # Layers (dependencies point one way):
 #   motion/   skeleton, features, metrics, import/export  (C++ + GLM only)
-#   model/    LibTorch: tokenizer, encoders, decoder, bundles, training
+#   model/    LibTorch inference: tokenizer, encoders, decoder, bundles
 #   renderer/ OpenGL 3.3 scene renderer, GLFW and OSMesa contexts (no torch)
+#   train/    dataset cache, phrasings, trainer, recogniser, evaluation (on model/)
 #   app/      the temos-viz CLI and the Dear ImGui front end
 
 set(CMAKE_CXX_STANDARD 17)
@@ -33,6 +34,7 @@ find_package(Threads REQUIRED)
 add_subdirectory(motion)
 add_subdirectory(model)
 add_subdirectory(renderer)
+add_subdirectory(train)
 add_subdirectory(app)
 
 if(TEMOS_VIZ_BUILD_TESTS)

@@ -11,7 +11,7 @@ target_compile_options(tv_app_state PRIVATE -Wall -Wextra)
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(temos-viz ${APP_SOURCES})
 target_include_directories(temos-viz PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(temos-viz PRIVATE tv_motion tv_model tv_renderer tv_app_state Threads::Threads)
+target_link_libraries(temos-viz PRIVATE tv_motion tv_model tv_train tv_renderer tv_app_state Threads::Threads)
 target_compile_options(temos-viz PRIVATE -Wall -Wextra)
 
 # The window: GLFW + Dear ImGui. Debian's libimgui-dev ships the core as a static library and the

@@ -1,5 +1,5 @@
-// train_cli.cpp: `temos-viz train ...` and `temos-viz eval ...`, thin front ends over model/train.h and
-// model/eval.h. Each parses its own flags (they are not part of the main CLI's CliParams).
+// train_cli.cpp: `temos-viz train ...` and `temos-viz eval ...`, thin front ends over train/train.h and
+// train/eval.h. Each parses its own flags (they are not part of the main CLI's CliParams).
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -9,8 +9,8 @@
 
 #include "app/commands.h"
 #include "model/default_model.h"
-#include "model/eval.h"
-#include "model/train.h"
+#include "train/eval.h"
+#include "train/train.h"
 #include "motion/error.h"
 
 namespace tv {

@@ -10,7 +10,6 @@
 
 #include "model/default_model.h"
 #include "model/safetensors.h"
-#include "model/sentences.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 
@@ -302,6 +301,26 @@ std::string default_glove_json_path() {
         if (fs::is_regular_file(p)) return p.string();
     }
     return "";
+}
+
+bool is_word_byte(unsigned char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c >= 0x80;
+}
+
+std::vector<std::string> split_words(const std::string& text) {
+    std::vector<std::string> words;
+    std::string cur;
+    for (const char ch : text) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (is_word_byte(c)) {
+            cur += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : ch;
+        } else if (!cur.empty()) {
+            words.push_back(cur);
+            cur.clear();
+        }
+    }
+    if (!cur.empty()) words.push_back(cur);
+    return words;
 }
 
 }  // namespace tv

@@ -2,7 +2,7 @@
 // generated motion that glides along its path with its limbs still (torch-free).
 //
 // Used by `temos-viz eval` (per content, generated against real), the training loop's validation
-// (model/train.cpp) and the overfit test. All in the TEMOS frame (MMM units, Y up).
+// (train/train.cpp) and the overfit test. All in the TEMOS frame (MMM units, Y up).
 //   limb speed     mean speed, units per second, of the wrists and ankles relative to the root
 //                  joint: |(p_j(t+1) - p_root(t+1)) - (p_j(t) - p_root(t))| * fps averaged over
 //                  the four joints and the T-1 frame steps. A body that walks steps (real Bandai

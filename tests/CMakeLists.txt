@@ -29,5 +29,6 @@ endfunction()
 
 tv_add_layer_tests(motion LIBS tv_motion)
 include(${CMAKE_CURRENT_SOURCE_DIR}/model/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/train/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/renderer/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/app/tests.cmake OPTIONAL)

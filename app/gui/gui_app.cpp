@@ -50,7 +50,7 @@
 #include "app/state/settings.h"
 #include "app/state/timeline.h"
 #include "model/default_model.h"
-#include "model/sentences.h"
+#include "train/sentences.h"
 #include "model/temos.h"
 #include "motion/error.h"
 #include "motion/file_io.h"

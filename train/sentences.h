@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "model/glove.h"  // split_words
+
 namespace tv {
 
 enum class PhrasingSet {
@@ -50,14 +52,9 @@ std::string random_sentence(const std::string& content, const std::string& style
 // collecting vocabulary).
 std::vector<std::string> all_sentences(const std::string& content, const std::string& style, PhrasingSet set);
 
-// Every distinct word (lower case, as tv::split_words would produce) that any sentence of either
+// Every distinct word (lower case, as tv::split_words of model/glove.h would produce) that any sentence of either
 // set can contain, sorted. The GloVe vocabulary builder keeps all of them.
 std::vector<std::string> sentence_vocabulary();
-
-// Lower-cases ASCII and splits into words: maximal runs of ASCII letters and digits and of non-ASCII
-// UTF-8 bytes (so "cafe\u0301" stays one word); everything else (spaces, punctuation, hyphens,
-// apostrophes) separates words and is dropped. The word splitter of the GloVe text-encoder kind.
-std::vector<std::string> split_words(const std::string& text);
 
 // Word dropout for training (TrainOptions::word_dropout): each word id is dropped with probability p;
 // the kept ones stay in order, and one random word survives when all would be dropped.

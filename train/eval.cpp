@@ -1,6 +1,6 @@
 // eval.cpp: `temos-viz eval` (see eval.h for the protocol). Torch-free: the model runs behind
-// model/temos.h, the recogniser behind model/recognizer.h.
-#include "model/eval.h"
+// model/temos.h, the recogniser behind train/recognizer.h.
+#include "train/eval.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,8 +10,8 @@
 #include <random>
 #include <sstream>
 
-#include "model/recognizer.h"
-#include "model/sentences.h"
+#include "train/recognizer.h"
+#include "train/sentences.h"
 #include "model/temos.h"
 #include "motion/body_stats.h"
 #include "motion/error.h"

@@ -1,7 +1,7 @@
 // train.h: training a TEMOS model with the GloVe text encoder on the Bandai Namco motions (torch-free API).
 //
-// Used by `temos-viz train` (app/train_cli.cpp), the CI smoke test (tests/model/train_smoke_test.cpp)
-// and bench_train. The implementation (model/train.cpp) is one LibTorch translation unit.
+// Used by `temos-viz train` (app/train_cli.cpp), the CI smoke test (tests/train/smoke_test.cpp)
+// and bench_train. The implementation (train/train.cpp) is one LibTorch translation unit.
 //
 // Recipe (shared/reference/temos.md sec. 5): per batch both paths are decoded with the ground-truth
 // lengths, text -> z_text -> motion and motion -> z_motion -> motion (reparameterised samples);
@@ -14,7 +14,7 @@
 // dropout, repeats of rare contents, the mirroring probability (0.5 by default), starting weights.
 // Data: every epoch visits each TRAIN clip once, mirrored with probability --mirror (joint sides swapped,
 // content label mirrored, so the sentence's "left"/"right" follow), with one random training
-// phrasing of its (content, style) (model/sentences.h). Batches are drawn from length buckets (the
+// phrasing of its (content, style) (train/sentences.h). Batches are drawn from length buckets (the
 // shuffled clips are cut into pools of 8 batches, each pool sorted by length) so that a batch pads
 // to similar lengths; the batch order is shuffled again. Validation: the same loss on the VAL split
 // in eval mode (no dropout) with a fixed seed, once per epoch, and the limb speed of both paths

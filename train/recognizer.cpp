@@ -1,5 +1,5 @@
 // recognizer.cpp: the 1-D convolutional content classifier of the evaluation (see recognizer.h).
-#include "model/recognizer.h"
+#include "train/recognizer.h"
 
 #include <algorithm>
 #include <chrono>
@@ -8,7 +8,7 @@
 
 #include <torch/torch.h>
 
-#include "model/sentences.h"
+#include "train/sentences.h"
 
 namespace tv {
 namespace {

@@ -1,7 +1,7 @@
 // dataset.h: the training set built from the Bandai Namco Research Motion Dataset (torch-free).
 //
 // Used by `temos-viz train` and `temos-viz eval` (app/train_cli.cpp), the trainer and the action
-// recogniser (model/train.h, model/recognizer.h), and their tests.
+// recogniser (train/train.h, train/recognizer.h), and their tests.
 //
 // Pipeline: Bandai-Namco-Research-Motiondataset-N/data/*.bvh (30 fps, cm) -> tv::load_motion_file
 // (retargeted onto the MMM 21 joints, TEMOS frame, 12.5 fps) -> TEMOS rifke features (unnormalised,

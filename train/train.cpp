@@ -1,5 +1,5 @@
 // train.cpp: the TEMOS training loop in LibTorch (see train.h for the recipe).
-#include "model/train.h"
+#include "train/train.h"
 
 #include <malloc.h>
 #include <unistd.h>
@@ -22,11 +22,11 @@
 #include <torch/torch.h>
 
 #include "model/bundle.h"
-#include "model/dataset.h"
+#include "train/dataset.h"
 #include "model/glove.h"
 #include "model/glove_backbone.h"
 #include "model/safetensors.h"
-#include "model/sentences.h"
+#include "train/sentences.h"
 #include "model/temos_net_torch.h"
 #include "motion/body_stats.h"
 #include "motion/error.h"

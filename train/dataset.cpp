@@ -1,5 +1,5 @@
 // dataset.cpp: building, caching and loading the Bandai Namco training set (see dataset.h).
-#include "model/dataset.h"
+#include "train/dataset.h"
 
 #include <algorithm>
 #include <atomic>
@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/sentences.h"
+#include "train/sentences.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/import.h"

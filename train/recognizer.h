@@ -1,6 +1,6 @@
 // recognizer.h: a small action recogniser for the Bandai content labels (torch-free API).
 //
-// Used by the evaluation (model/eval.h) to measure semantic correctness: does a motion generated
+// Used by the evaluation (train/eval.h) to measure semantic correctness: does a motion generated
 // from "a person waves the left hand" look like wave-left-hand to a classifier trained on REAL
 // motions? Trained in C++ on the TRAIN split (originals and left/right mirrors with mirrored labels)
 // in well under a minute.
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "model/dataset.h"
+#include "train/dataset.h"
 
 namespace tv {
 

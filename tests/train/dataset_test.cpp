@@ -1,4 +1,4 @@
-// Tests of the training-set builder (model/dataset.h): the split rule, the cache, and the real
+// Tests of the training-set builder (train/dataset.h): the split rule, the cache, and the real
 // Bandai Namco data when it is available (labels, lengths, statistics, mirrors).
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <map>
 #include <set>
 
-#include "model/dataset.h"
-#include "model/sentences.h"
+#include "train/dataset.h"
+#include "train/sentences.h"
 #include "motion/error.h"
 #include "tests/test_support.h"
 

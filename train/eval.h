@@ -5,7 +5,7 @@
 //
 // Protocol (shared/reference/temos.md sec. 6, with Bandai clips in place of KIT):
 //   - each clip of the split gets ONE test sentence (a random training phrasing of its content and
-//     style, fixed by the seed) and ONE held-out phrasing (model/sentences.h, never seen in training);
+//     style, fixed by the seed) and ONE held-out phrasing (train/sentences.h, never seen in training);
 //   - generation uses the ground-truth duration (12.5 fps); APE/AVE compare at 12.5 fps, the rate of
 //     both the model and our ground truth (no x8 upsampling: the Bandai ground truth was decimated to
 //     12.5 fps by the importer, so comparing at 100 Hz would only interpolate both);
@@ -23,7 +23,7 @@
 //     the MOTION PATH (each real motion encoded, decoded from the mean: how well the autoencoder
 //     itself reproduces motion). APE of local joints stays small for a body that barely moves, so
 //     these columns are what shows a glide;
-//   - semantic correctness: the action recogniser (model/recognizer.h), trained on the TRAIN split's
+//   - semantic correctness: the action recogniser (train/recognizer.h), trained on the TRAIN split's
 //     real motions (and mirrors), classifies the content label; its accuracy on the real motions of
 //     the split, on motions generated from the test sentences and from the held-out phrasings, and
 //     on the baselines; the same three accuracies per content label. The checks against the goal
@@ -37,7 +37,7 @@
 #include <string>
 #include <vector>
 
-#include "model/dataset.h"
+#include "train/dataset.h"
 #include "motion/metrics.h"
 
 namespace tv {

@@ -2,7 +2,7 @@
 //
 // Right-side contents are not written out: their phrasings are the left-side ones with "left" and
 // "right" swapped, which is what makes mirror augmentation consistent by construction.
-#include "model/sentences.h"
+#include "train/sentences.h"
 
 #include <algorithm>
 #include <cctype>
@@ -145,13 +145,6 @@ const T& pick(const std::vector<T>& v, std::mt19937_64& rng) {
     return v[std::uniform_int_distribution<size_t>(0, v.size() - 1)(rng)];
 }
 
-bool is_word_byte(unsigned char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c >= 0x80;
-}
-
-}  // namespace
-
-namespace {
 
 template <class Table>
 std::vector<std::string> labels_of(const Table& table) {
@@ -281,22 +274,6 @@ std::vector<std::string> sentence_vocabulary() {
                 for (const auto& sentence : all_sentences(c, s, set))
                     for (auto& w : split_words(sentence)) words.insert(w);
     return {words.begin(), words.end()};
-}
-
-std::vector<std::string> split_words(const std::string& text) {
-    std::vector<std::string> words;
-    std::string cur;
-    for (const char ch : text) {
-        const auto c = static_cast<unsigned char>(ch);
-        if (is_word_byte(c)) {
-            cur += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : ch;
-        } else if (!cur.empty()) {
-            words.push_back(cur);
-            cur.clear();
-        }
-    }
-    if (!cur.empty()) words.push_back(cur);
-    return words;
 }
 
 std::vector<int> drop_words(const std::vector<int>& ids, double p, std::mt19937_64& rng) {

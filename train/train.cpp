@@ -22,12 +22,13 @@
 #include <torch/torch.h>
 
 #include "model/bundle.h"
-#include "train/dataset.h"
 #include "model/glove.h"
 #include "model/glove_backbone.h"
 #include "model/safetensors.h"
-#include "train/sentences.h"
 #include "model/temos_net_torch.h"
+#include "train/dataset.h"
+#include "train/sentences.h"
+#include "train/train_torch.h"
 #include "motion/body_stats.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
@@ -36,6 +37,7 @@ namespace fs = std::filesystem;
 namespace F = torch::nn::functional;
 
 namespace tv {
+using namespace training;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -106,176 +108,6 @@ void check_options(const TrainOptions& o) {
     if (o.resume && !o.init_from.empty()) throw InputError("--init: cannot be combined with --resume");
 }
 
-// One clip of a batch, as the loop sees it: frames [start, start + frames) of `features`.
-struct Sample {
-    const Features* features = nullptr;
-    std::vector<int> word_ids;
-    int start = 0;
-    int frames = 0;
-};
-
-// A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it. With
-// `starts` (phase-aligned training), the clip or window begins at one of those frames, drawn at
-// random among those that leave at least 10 frames.
-Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
-                   const std::vector<int>& starts = {}) {
-    Sample s{f, std::move(word_ids), 0, f->frames};
-    std::vector<int> usable;
-    for (int t : starts)
-        if (t <= f->frames - 10) usable.push_back(t);
-    if (!usable.empty()) {
-        s.start = usable[std::uniform_int_distribution<size_t>(0, usable.size() - 1)(rng)];
-        s.frames = f->frames - s.start;
-        if (crop_frames > 0) s.frames = std::min(s.frames, crop_frames);
-    } else if (crop_frames > 0 && f->frames > crop_frames) {
-        s.start = std::uniform_int_distribution<int>(0, f->frames - crop_frames)(rng);
-        s.frames = crop_frames;
-    }
-    return s;
-}
-
-struct Batch {
-    torch::Tensor features;   // [B, T, 64] normalised, padded with 0
-    torch::Tensor valid;      // [B, T] bool
-    torch::Tensor words;      // [B, L, 100]
-    torch::Tensor words_valid;  // [B, L] bool
-};
-
-Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table) {
-    const int64_t B = static_cast<int64_t>(samples.size());
-    int64_t T = 0, L = 1;
-    for (const auto& s : samples) {
-        T = std::max<int64_t>(T, s.frames);
-        L = std::max<int64_t>(L, static_cast<int64_t>(s.word_ids.size()));
-    }
-    std::vector<float> feats(static_cast<size_t>(B * T * kNumFeatures), 0.0f);
-    std::vector<int64_t> lengths(B), ids(static_cast<size_t>(B * L), 0);
-    std::vector<uint8_t> wvalid(static_cast<size_t>(B * L), 0);
-    for (int64_t b = 0; b < B; ++b) {
-        const Sample& s = samples[b];
-        lengths[b] = s.frames;
-        for (int t = 0; t < s.frames; ++t)
-            for (int d = 0; d < kNumFeatures; ++d)
-                feats[(b * T + t) * kNumFeatures + d] =
-                    (s.features->at(s.start + t, d) - stats.mean[d]) / (stats.std[d] + 1e-12f);
-        for (size_t w = 0; w < samples[b].word_ids.size(); ++w) {
-            ids[b * L + w] = samples[b].word_ids[w];
-            wvalid[b * L + w] = 1;
-        }
-    }
-    Batch batch;
-    batch.features = torch::from_blob(feats.data(), {B, T, kNumFeatures}, torch::kFloat32).clone();
-    batch.valid = net::lengths_to_valid(torch::from_blob(lengths.data(), {B}, torch::kInt64).clone(), T);
-    const auto id_tensor = torch::from_blob(ids.data(), {B * L}, torch::kInt64).clone();
-    batch.words_valid = torch::from_blob(wvalid.data(), {B, L}, torch::kUInt8).clone().to(torch::kBool);
-    batch.words = table.index_select(0, id_tensor).view({B, L, kGloveDim}) *
-                  batch.words_valid.unsqueeze(-1).to(torch::kFloat32);
-    return batch;
-}
-
-// KL(N(mu_q, s_q) || N(mu_p, s_p)) elementwise, mean over all elements (torch.distributions'
-// kl_divergence(...).mean()).
-torch::Tensor kl_normal(const torch::Tensor& mu_q, const torch::Tensor& logvar_q, const torch::Tensor& mu_p,
-                        const torch::Tensor& logvar_p) {
-    const auto var_q = torch::exp(logvar_q), var_p = torch::exp(logvar_p);
-    return (0.5 * (logvar_p - logvar_q) + (var_q + (mu_q - mu_p).pow(2)) / (2 * var_p) - 0.5).mean();
-}
-
-torch::Tensor kl_standard(const torch::Tensor& mu, const torch::Tensor& logvar) {
-    return (0.5 * (-logvar) + (torch::exp(logvar) + mu.pow(2)) / 2 - 0.5).mean();
-}
-
-// SmoothL1 between the frame-to-frame differences of decoded and real features, over the frame
-// pairs where both frames are real; `inv_std` [64] scales each dimension's differences to unit std.
-torch::Tensor velocity_loss(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
-                            const torch::Tensor& inv_std) {
-    const auto pair = valid.slice(1, 1).logical_and(valid.slice(1, 0, -1)).to(torch::kFloat32);  // [B, T-1]
-    const auto d_out = (out.slice(1, 1) - out.slice(1, 0, -1)) * inv_std;
-    const auto d_real = (target.slice(1, 1) - target.slice(1, 0, -1)) * inv_std;
-    const auto per_pair =
-        F::smooth_l1_loss(d_out, d_real, F::SmoothL1LossFuncOptions().reduction(torch::kNone)).mean(-1);
-    return (per_pair * pair).sum() / pair.sum().clamp_min(1.0);
-}
-
-// Per dimension, std of the normalised features' frame-to-frame differences over `clips` (originals
-// and mirrors), as the reciprocal that velocity_loss multiplies by.
-torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<int>& clips) {
-    std::array<double, kNumFeatures> sum{}, sum2{};
-    long long n = 0;
-    for (int i : clips)
-        for (const Features* f : {&ds.clips[i].features, &ds.clips[i].mirrored})
-            for (int t = 0; t + 1 < f->frames; ++t, ++n)
-                for (int d = 0; d < kNumFeatures; ++d) {
-                    const double v = (f->at(t + 1, d) - f->at(t, d)) / (ds.stats.std[d] + 1e-12);
-                    sum[d] += v;
-                    sum2[d] += v * v;
-                }
-    std::vector<float> inv(kNumFeatures, 1.0f);
-    for (int d = 0; d < kNumFeatures && n > 1; ++d) {
-        const double var = (sum2[d] - sum[d] * sum[d] / n) / (n - 1);
-        inv[d] = static_cast<float>(1.0 / std::max(std::sqrt(std::max(var, 0.0)), 1e-3));
-    }
-    return torch::tensor(inv);
-}
-
-struct Losses {
-    torch::Tensor total, rec_text, rec_motion, kl, latent, velocity;
-};
-
-Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainOptions& o,
-                      const torch::Tensor& velocity_inv_std) {
-    const auto dt = model.textencoder->head(batch.words, batch.words_valid);
-    const auto dm = model.motionencoder->forward(batch.features, batch.valid);
-    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
-    const auto zm = dm.mu + torch::exp(dm.logvar / 2) * torch::randn_like(dm.mu);
-    const auto out_t = model.motiondecoder->forward(zt, batch.valid);
-    const auto out_m = model.motiondecoder->forward(zm, batch.valid);
-    Losses l;
-    l.rec_text = F::smooth_l1_loss(out_t, batch.features);
-    l.rec_motion = F::smooth_l1_loss(out_m, batch.features);
-    l.kl = kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar) + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar) +
-           kl_standard(dt.mu, dt.logvar) + kl_standard(dm.mu, dm.logvar);
-    l.latent = F::smooth_l1_loss(zt, zm);
-    l.total = o.text_rec_weight * l.rec_text + l.rec_motion + o.kl_weight * l.kl + o.latent_weight * l.latent;
-    if (o.velocity_weight > 0) {
-        l.velocity = velocity_loss(out_t, batch.features, batch.valid, velocity_inv_std) +
-                     velocity_loss(out_m, batch.features, batch.valid, velocity_inv_std);
-        l.total = l.total + o.velocity_weight * l.velocity;
-    } else {
-        l.velocity = torch::zeros({});
-    }
-    return l;
-}
-
-// The epoch's batches: shuffled clips, pools of 8 batches sorted by length, batch order shuffled.
-std::vector<std::vector<int>> epoch_batches(const std::vector<int>& clips, const MotionDataset& ds, int batch,
-                                            std::mt19937_64& rng) {
-    std::vector<int> order = clips;
-    std::shuffle(order.begin(), order.end(), rng);
-    const size_t pool = static_cast<size_t>(batch) * 8;
-    for (size_t p = 0; p < order.size(); p += pool) {
-        const auto end = order.begin() + static_cast<long>(std::min(order.size(), p + pool));
-        std::stable_sort(order.begin() + static_cast<long>(p), end,
-                         [&](int a, int b) { return ds.clips[a].features.frames < ds.clips[b].features.frames; });
-    }
-    std::vector<std::vector<int>> batches;
-    for (size_t i = 0; i < order.size(); i += batch)
-        batches.emplace_back(order.begin() + static_cast<long>(i),
-                             order.begin() + static_cast<long>(std::min(order.size(), i + batch)));
-    std::shuffle(batches.begin(), batches.end(), rng);
-    return batches;
-}
-
-std::vector<int> encode_ids(const GloveTable& table, const std::string& sentence) {
-    return table.encode(sentence).ids;
-}
-
-void save_torch_atomically(const std::function<void(const std::string&)>& save, const std::string& path) {
-    const std::string tmp = path + ".tmp";
-    save(tmp);
-    fs::rename(tmp, path);
-}
-
 // The learning rate of step `step` (0-based) under the warm-up and cosine options (train.h).
 double learning_rate_at(const TrainOptions& o, long long step, int batches_per_epoch) {
     double lr = o.lr;
@@ -290,147 +122,6 @@ double learning_rate_at(const TrainOptions& o, long long step, int batches_per_e
 
 void set_learning_rate(torch::optim::AdamW& optimizer, double lr) {
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
-}
-
-// Features [T, 64] of one decoded sequence (normalised) as a motion in the TEMOS frame.
-Motion decoded_motion(const torch::Tensor& normalised, int frames, const FeatureStats& stats) {
-    const auto values = normalised.slice(0, 0, frames).contiguous();
-    Features f = make_features(frames);
-    std::memcpy(f.values.data(), values.data_ptr<float>(), f.values.size() * sizeof(float));
-    unnormalise_features(f, stats);
-    return features_to_motion(f);
-}
-
-// Validation limb speed of both paths over that of the real clips (EpochRecord::val_limb_*): the
-// motion path decodes the encoder's mean, the text path one sample of each sentence (fixed seed).
-std::pair<double, double> validation_limb_ratios(net::TemosNetImpl& model, const std::vector<Sample>& samples,
-                                                 const FeatureStats& stats, const torch::Tensor& table, int batch,
-                                                 uint64_t seed) {
-    torch::manual_seed(seed);
-    double real = 0, motion_path = 0, text_path = 0;
-    for (size_t i = 0; i < samples.size(); i += batch) {
-        const std::vector<Sample> part(samples.begin() + static_cast<long>(i),
-                                       samples.begin() + static_cast<long>(std::min(samples.size(), i + batch)));
-        const Batch b = make_batch(part, stats, table);
-        const auto dm = model.motionencoder->forward(b.features, b.valid);
-        const auto dt = model.textencoder->head(b.words, b.words_valid);
-        const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
-        const auto out_m = model.motiondecoder->forward(dm.mu, b.valid);
-        const auto out_t = model.motiondecoder->forward(zt, b.valid);
-        for (size_t k = 0; k < part.size(); ++k) {
-            const int T = part[k].frames;
-            const auto idx = static_cast<int64_t>(k);
-            real += body_stats(decoded_motion(b.features[idx], T, stats)).limb_speed;
-            motion_path += body_stats(decoded_motion(out_m[idx], T, stats)).limb_speed;
-            text_path += body_stats(decoded_motion(out_t[idx], T, stats)).limb_speed;
-        }
-    }
-    if (real <= 0) return {0.0, 0.0};
-    return {motion_path / real, text_path / real};
-}
-
-// --init: copies every parameter of a bundle of the same architecture into the model.
-void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
-    const ModelBundle bundle = load_bundle(o.init_from);
-    const auto& a = bundle.config.architecture;
-    if (a.num_layers != o.arch.layers || a.latent_dim != o.arch.latent || a.ff_size != o.arch.ff ||
-        a.num_heads != o.arch.heads)
-        throw InputError("--init: " + o.init_from + " has layers " + std::to_string(a.num_layers) + ", latent " +
-                         std::to_string(a.latent_dim) + ", ff " + std::to_string(a.ff_size) + ", heads " +
-                         std::to_string(a.num_heads) + ", unlike the options");
-    for (auto& p : model.named_parameters(true)) {
-        const TensorInfo* info = bundle.weights.find(p.key());
-        if (!info) throw InputError("--init: " + o.init_from + " has no tensor '" + p.key() + "'");
-        if (info->numel() != p.value().numel())
-            throw InputError("--init: " + o.init_from + ": tensor '" + p.key() + "' has the wrong shape");
-        net::copy_bundle_tensor(bundle.weights, p.key(), p.value());
-    }
-}
-
-// The clips named by --only-clips (any split); InputError naming the first one that is missing.
-std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::string>& names) {
-    std::vector<int> out;
-    for (const auto& n : names) {
-        const auto it = std::find_if(ds.clips.begin(), ds.clips.end(), [&](const DatasetClip& c) { return c.name == n; });
-        if (it == ds.clips.end()) throw InputError("--only-clips: no clip named '" + n + "' in the data");
-        out.push_back(static_cast<int>(it - ds.clips.begin()));
-    }
-    return out;
-}
-
-// The model's parameters as safetensors (float16 or float32, official names).
-SafeTensorsWriter weights_writer(net::TemosNetImpl& model, bool float16) {
-    SafeTensorsWriter w;
-    torch::NoGradGuard no_grad;
-    for (const auto& p : model.named_parameters(true)) {
-        const auto t = p.value().detach().to(torch::kFloat32).contiguous();
-        std::vector<int64_t> shape(t.sizes().begin(), t.sizes().end());
-        if (float16) {
-            const float* src = t.data_ptr<float>();
-            std::vector<uint16_t> half(static_cast<size_t>(t.numel()));
-            for (size_t i = 0; i < half.size(); ++i) half[i] = f16_from_float(src[i]);
-            w.add(p.key(), DType::kF16, shape, half.data(), half.size() * sizeof(uint16_t));
-        } else {
-            w.add_f32(p.key(), shape, t.data_ptr<float>());
-        }
-    }
-    w.set_metadata("format", "pt");
-    return w;
-}
-
-// The bundle: config.json + weights.safetensors + the GloVe files.
-void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const MotionDataset& ds,
-                        const GloveTable& table, const std::string& provenance) {
-    fs::create_directories(o.out);
-    BundleConfig cfg;
-    cfg.architecture.latent_dim = o.arch.latent;
-    cfg.architecture.ff_size = o.arch.ff;
-    cfg.architecture.num_heads = o.arch.heads;
-    cfg.architecture.num_layers = o.arch.layers;
-    cfg.architecture.dropout = o.dropout;
-    cfg.text_encoder.kind = TextEncoderKind::kGlove;
-    cfg.text_encoder.glove.vocab_size = table.size();
-    cfg.text_encoder.glove.dim = kGloveDim;
-    cfg.text_encoder.files = {{kGloveVocabRole, kGloveVocabFile}, {kGloveVectorsRole, kGloveVectorsFile}};
-    cfg.features.mean.assign(ds.stats.mean.begin(), ds.stats.mean.end());
-    cfg.features.std.assign(ds.stats.std.begin(), ds.stats.std.end());
-    cfg.provenance = provenance;
-    table.save(o.out);
-    write_bundle(o.out, cfg, weights_writer(model, o.float16_weights));
-}
-
-nlohmann::json history_json(const std::vector<EpochRecord>& h) {
-    nlohmann::json a = nlohmann::json::array();
-    for (const auto& r : h)
-        a.push_back({{"epoch", r.epoch}, {"train_loss", r.train_loss}, {"train_rec_text", r.train_rec_text},
-                     {"train_rec_motion", r.train_rec_motion}, {"train_kl", r.train_kl},
-                     {"train_latent", r.train_latent}, {"val_loss", r.val_loss}, {"val_rec_text", r.val_rec_text},
-                     {"val_rec_motion", r.val_rec_motion}, {"val_limb_motion", r.val_limb_motion},
-                     {"val_limb_text", r.val_limb_text}, {"lr", r.lr}, {"seconds", r.seconds}, {"steps", r.steps}});
-    return a;
-}
-
-std::vector<EpochRecord> history_from_json(const nlohmann::json& a) {
-    std::vector<EpochRecord> h;
-    for (const auto& j : a) {
-        EpochRecord r;
-        r.epoch = j.at("epoch");
-        r.train_loss = j.at("train_loss");
-        r.train_rec_text = j.at("train_rec_text");
-        r.train_rec_motion = j.at("train_rec_motion");
-        r.train_kl = j.at("train_kl");
-        r.train_latent = j.at("train_latent");
-        r.val_loss = j.at("val_loss");
-        r.val_rec_text = j.at("val_rec_text");
-        r.val_rec_motion = j.at("val_rec_motion");
-        r.val_limb_motion = j.value("val_limb_motion", 0.0);
-        r.val_limb_text = j.value("val_limb_text", 0.0);
-        r.lr = j.value("lr", 0.0);
-        r.seconds = j.at("seconds");
-        r.steps = j.at("steps");
-        h.push_back(r);
-    }
-    return h;
 }
 
 }  // namespace

@@ -1,0 +1,91 @@
+// batches.cpp: samples and padded batches of clips, the epoch's batch order (see train_torch.h).
+#include "train/train_torch.h"
+
+#include <algorithm>
+
+#include "motion/error.h"
+
+namespace tv::training {
+
+Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
+                   const std::vector<int>& starts) {
+    Sample s{f, std::move(word_ids), 0, f->frames};
+    std::vector<int> usable;
+    for (int t : starts)
+        if (t <= f->frames - 10) usable.push_back(t);
+    if (!usable.empty()) {
+        s.start = usable[std::uniform_int_distribution<size_t>(0, usable.size() - 1)(rng)];
+        s.frames = f->frames - s.start;
+        if (crop_frames > 0) s.frames = std::min(s.frames, crop_frames);
+    } else if (crop_frames > 0 && f->frames > crop_frames) {
+        s.start = std::uniform_int_distribution<int>(0, f->frames - crop_frames)(rng);
+        s.frames = crop_frames;
+    }
+    return s;
+}
+
+Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table) {
+    const int64_t B = static_cast<int64_t>(samples.size());
+    int64_t T = 0, L = 1;
+    for (const auto& s : samples) {
+        T = std::max<int64_t>(T, s.frames);
+        L = std::max<int64_t>(L, static_cast<int64_t>(s.word_ids.size()));
+    }
+    std::vector<float> feats(static_cast<size_t>(B * T * kNumFeatures), 0.0f);
+    std::vector<int64_t> lengths(B), ids(static_cast<size_t>(B * L), 0);
+    std::vector<uint8_t> wvalid(static_cast<size_t>(B * L), 0);
+    for (int64_t b = 0; b < B; ++b) {
+        const Sample& s = samples[b];
+        lengths[b] = s.frames;
+        for (int t = 0; t < s.frames; ++t)
+            for (int d = 0; d < kNumFeatures; ++d)
+                feats[(b * T + t) * kNumFeatures + d] =
+                    (s.features->at(s.start + t, d) - stats.mean[d]) / (stats.std[d] + 1e-12f);
+        for (size_t w = 0; w < samples[b].word_ids.size(); ++w) {
+            ids[b * L + w] = samples[b].word_ids[w];
+            wvalid[b * L + w] = 1;
+        }
+    }
+    Batch batch;
+    batch.features = torch::from_blob(feats.data(), {B, T, kNumFeatures}, torch::kFloat32).clone();
+    batch.valid = net::lengths_to_valid(torch::from_blob(lengths.data(), {B}, torch::kInt64).clone(), T);
+    const auto id_tensor = torch::from_blob(ids.data(), {B * L}, torch::kInt64).clone();
+    batch.words_valid = torch::from_blob(wvalid.data(), {B, L}, torch::kUInt8).clone().to(torch::kBool);
+    batch.words = table.index_select(0, id_tensor).view({B, L, kGloveDim}) *
+                  batch.words_valid.unsqueeze(-1).to(torch::kFloat32);
+    return batch;
+}
+
+std::vector<std::vector<int>> epoch_batches(const std::vector<int>& clips, const MotionDataset& ds, int batch,
+                                            std::mt19937_64& rng) {
+    std::vector<int> order = clips;
+    std::shuffle(order.begin(), order.end(), rng);
+    const size_t pool = static_cast<size_t>(batch) * 8;
+    for (size_t p = 0; p < order.size(); p += pool) {
+        const auto end = order.begin() + static_cast<long>(std::min(order.size(), p + pool));
+        std::stable_sort(order.begin() + static_cast<long>(p), end,
+                         [&](int a, int b) { return ds.clips[a].features.frames < ds.clips[b].features.frames; });
+    }
+    std::vector<std::vector<int>> batches;
+    for (size_t i = 0; i < order.size(); i += batch)
+        batches.emplace_back(order.begin() + static_cast<long>(i),
+                             order.begin() + static_cast<long>(std::min(order.size(), i + batch)));
+    std::shuffle(batches.begin(), batches.end(), rng);
+    return batches;
+}
+
+std::vector<int> encode_ids(const GloveTable& table, const std::string& sentence) {
+    return table.encode(sentence).ids;
+}
+
+std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::string>& names) {
+    std::vector<int> out;
+    for (const auto& n : names) {
+        const auto it = std::find_if(ds.clips.begin(), ds.clips.end(), [&](const DatasetClip& c) { return c.name == n; });
+        if (it == ds.clips.end()) throw InputError("--only-clips: no clip named '" + n + "' in the data");
+        out.push_back(static_cast<int>(it - ds.clips.begin()));
+    }
+    return out;
+}
+
+}  // namespace tv::training

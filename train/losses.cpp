@@ -1,0 +1,121 @@
+// losses.cpp: the TEMOS losses of a batch and the validation limb speed (see train_torch.h).
+#include "train/train_torch.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include "motion/body_stats.h"
+
+namespace tv::training {
+
+namespace F = torch::nn::functional;
+
+namespace {
+
+// KL(N(mu_q, s_q) || N(mu_p, s_p)) elementwise, mean over all elements (torch.distributions'
+// kl_divergence(...).mean()).
+torch::Tensor kl_normal(const torch::Tensor& mu_q, const torch::Tensor& logvar_q, const torch::Tensor& mu_p,
+                        const torch::Tensor& logvar_p) {
+    const auto var_q = torch::exp(logvar_q), var_p = torch::exp(logvar_p);
+    return (0.5 * (logvar_p - logvar_q) + (var_q + (mu_q - mu_p).pow(2)) / (2 * var_p) - 0.5).mean();
+}
+
+torch::Tensor kl_standard(const torch::Tensor& mu, const torch::Tensor& logvar) {
+    return (0.5 * (-logvar) + (torch::exp(logvar) + mu.pow(2)) / 2 - 0.5).mean();
+}
+
+// SmoothL1 between the frame-to-frame differences of decoded and real features, over the frame
+// pairs where both frames are real; `inv_std` [64] scales each dimension's differences to unit std.
+torch::Tensor velocity_loss(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
+                            const torch::Tensor& inv_std) {
+    const auto pair = valid.slice(1, 1).logical_and(valid.slice(1, 0, -1)).to(torch::kFloat32);  // [B, T-1]
+    const auto d_out = (out.slice(1, 1) - out.slice(1, 0, -1)) * inv_std;
+    const auto d_real = (target.slice(1, 1) - target.slice(1, 0, -1)) * inv_std;
+    const auto per_pair =
+        F::smooth_l1_loss(d_out, d_real, F::SmoothL1LossFuncOptions().reduction(torch::kNone)).mean(-1);
+    return (per_pair * pair).sum() / pair.sum().clamp_min(1.0);
+}
+
+// Features [T, 64] of one decoded sequence (normalised) as a motion in the TEMOS frame.
+Motion decoded_motion(const torch::Tensor& normalised, int frames, const FeatureStats& stats) {
+    const auto values = normalised.slice(0, 0, frames).contiguous();
+    Features f = make_features(frames);
+    std::memcpy(f.values.data(), values.data_ptr<float>(), f.values.size() * sizeof(float));
+    unnormalise_features(f, stats);
+    return features_to_motion(f);
+}
+
+}  // namespace
+
+torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<int>& clips) {
+    std::array<double, kNumFeatures> sum{}, sum2{};
+    long long n = 0;
+    for (int i : clips)
+        for (const Features* f : {&ds.clips[i].features, &ds.clips[i].mirrored})
+            for (int t = 0; t + 1 < f->frames; ++t, ++n)
+                for (int d = 0; d < kNumFeatures; ++d) {
+                    const double v = (f->at(t + 1, d) - f->at(t, d)) / (ds.stats.std[d] + 1e-12);
+                    sum[d] += v;
+                    sum2[d] += v * v;
+                }
+    std::vector<float> inv(kNumFeatures, 1.0f);
+    for (int d = 0; d < kNumFeatures && n > 1; ++d) {
+        const double var = (sum2[d] - sum[d] * sum[d] / n) / (n - 1);
+        inv[d] = static_cast<float>(1.0 / std::max(std::sqrt(std::max(var, 0.0)), 1e-3));
+    }
+    return torch::tensor(inv);
+}
+
+Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainOptions& o,
+                      const torch::Tensor& velocity_inv_std) {
+    const auto dt = model.textencoder->head(batch.words, batch.words_valid);
+    const auto dm = model.motionencoder->forward(batch.features, batch.valid);
+    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
+    const auto zm = dm.mu + torch::exp(dm.logvar / 2) * torch::randn_like(dm.mu);
+    const auto out_t = model.motiondecoder->forward(zt, batch.valid);
+    const auto out_m = model.motiondecoder->forward(zm, batch.valid);
+    Losses l;
+    l.rec_text = F::smooth_l1_loss(out_t, batch.features);
+    l.rec_motion = F::smooth_l1_loss(out_m, batch.features);
+    l.kl = kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar) + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar) +
+           kl_standard(dt.mu, dt.logvar) + kl_standard(dm.mu, dm.logvar);
+    l.latent = F::smooth_l1_loss(zt, zm);
+    l.total = o.text_rec_weight * l.rec_text + l.rec_motion + o.kl_weight * l.kl + o.latent_weight * l.latent;
+    if (o.velocity_weight > 0) {
+        l.velocity = velocity_loss(out_t, batch.features, batch.valid, velocity_inv_std) +
+                     velocity_loss(out_m, batch.features, batch.valid, velocity_inv_std);
+        l.total = l.total + o.velocity_weight * l.velocity;
+    } else {
+        l.velocity = torch::zeros({});
+    }
+    return l;
+}
+
+std::pair<double, double> validation_limb_ratios(net::TemosNetImpl& model, const std::vector<Sample>& samples,
+                                                 const FeatureStats& stats, const torch::Tensor& table, int batch,
+                                                 uint64_t seed) {
+    torch::manual_seed(seed);
+    double real = 0, motion_path = 0, text_path = 0;
+    for (size_t i = 0; i < samples.size(); i += batch) {
+        const std::vector<Sample> part(samples.begin() + static_cast<long>(i),
+                                       samples.begin() + static_cast<long>(std::min(samples.size(), i + batch)));
+        const Batch b = make_batch(part, stats, table);
+        const auto dm = model.motionencoder->forward(b.features, b.valid);
+        const auto dt = model.textencoder->head(b.words, b.words_valid);
+        const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
+        const auto out_m = model.motiondecoder->forward(dm.mu, b.valid);
+        const auto out_t = model.motiondecoder->forward(zt, b.valid);
+        for (size_t k = 0; k < part.size(); ++k) {
+            const int T = part[k].frames;
+            const auto idx = static_cast<int64_t>(k);
+            real += body_stats(decoded_motion(b.features[idx], T, stats)).limb_speed;
+            motion_path += body_stats(decoded_motion(out_m[idx], T, stats)).limb_speed;
+            text_path += body_stats(decoded_motion(out_t[idx], T, stats)).limb_speed;
+        }
+    }
+    if (real <= 0) return {0.0, 0.0};
+    return {motion_path / real, text_path / real};
+}
+
+}  // namespace tv::training

@@ -9,7 +9,7 @@ packages=(
   libglm-dev nlohmann-json3-dev libstb-dev libtinygltf-dev
   libglfw3-dev libimgui-dev
   libosmesa6-dev libgl1-mesa-dri libegl-dev libgl-dev
-  libtorch-dev libopenblas0-openmp
+  libtorch-dev libgloo-dev libopenblas0-openmp
   python3-torch python3-glad
   xvfb xauth xz-utils
 )

@@ -56,6 +56,31 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     return batch;
 }
 
+Shard make_shard(const std::vector<Sample>& global, int rank, int world, const FeatureStats& stats,
+                 const torch::Tensor& table, int latent, uint64_t noise_seed) {
+    Shard shard;
+    std::vector<Sample> mine;
+    int longest = 0;
+    for (size_t i = 0; i < global.size(); ++i) {
+        longest = std::max(longest, global[i].frames);
+        shard.norms.velocity_pairs += std::max(0, global[i].frames - 1);
+        if (static_cast<int>(i % static_cast<size_t>(world)) == rank) {
+            shard.rows.push_back(static_cast<int>(i));
+            mine.push_back(global[i]);
+        }
+    }
+    shard.norms.clips = static_cast<double>(global.size());
+    shard.norms.padded_frames = shard.norms.clips * longest;
+    if (mine.empty()) return shard;
+    shard.batch = make_batch(mine, stats, table);
+    auto generator = at::detail::createCPUGenerator(noise_seed);
+    const auto n = static_cast<int64_t>(global.size());
+    const auto rows = torch::tensor(std::vector<int64_t>(shard.rows.begin(), shard.rows.end()));
+    shard.noise_text = torch::randn({n, latent}, generator).index_select(0, rows);
+    shard.noise_motion = torch::randn({n, latent}, generator).index_select(0, rows);
+    return shard;
+}
+
 std::vector<std::vector<int>> epoch_batches(const std::vector<int>& clips, const MotionDataset& ds, int batch,
                                             std::mt19937_64& rng) {
     std::vector<int> order = clips;

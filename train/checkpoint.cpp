@@ -2,19 +2,15 @@
 #include "train/train_torch.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include "model/bundle.h"
 #include "motion/error.h"
+#include "motion/file_io.h"
 
 namespace tv::training {
 
 namespace fs = std::filesystem;
-
-void save_torch_atomically(const std::function<void(const std::string&)>& save, const std::string& path) {
-    const std::string tmp = path + ".tmp";
-    save(tmp);
-    fs::rename(tmp, path);
-}
 
 void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
     const ModelBundle bundle = load_bundle(o.init_from);
@@ -104,6 +100,74 @@ std::vector<EpochRecord> history_from_json(const nlohmann::json& a) {
         h.push_back(r);
     }
     return h;
+}
+
+void save_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim::AdamW& optimizer,
+                     const CheckpointState& c, const TrainOptions& o) {
+    fs::create_directories(dir);
+    const std::string suffix = "-" + std::to_string(c.steps) + ".pt";
+    const std::string model_file = "model" + suffix, optimizer_file = "optimizer" + suffix;
+    torch::save(model, (fs::path(dir) / (model_file + ".tmp")).string());
+    fs::rename(fs::path(dir) / (model_file + ".tmp"), fs::path(dir) / model_file);
+    torch::save(optimizer, (fs::path(dir) / (optimizer_file + ".tmp")).string());
+    fs::rename(fs::path(dir) / (optimizer_file + ".tmp"), fs::path(dir) / optimizer_file);
+    nlohmann::json state;
+    state["epoch"] = c.epoch;
+    state["steps"] = c.steps;
+    state["seconds"] = c.seconds;
+    state["world_size"] = c.world_size;
+    state["global_batch"] = c.global_batch;
+    state["model_file"] = model_file;
+    state["optimizer_file"] = optimizer_file;
+    state["options"] = {{"layers", o.arch.layers}, {"latent", o.arch.latent}, {"ff", o.arch.ff},
+                        {"heads", o.arch.heads}, {"seed", o.seed}, {"batch", o.batch}, {"lr", o.lr}};
+    state["history"] = history_json(c.history);
+    write_file_atomically((fs::path(dir) / "state.json").string(), state.dump(1));
+    // The new state names the new files; the previous checkpoint's files can go.
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        const bool ours = (name.rfind("model", 0) == 0 || name.rfind("optimizer", 0) == 0) && e.path().extension() == ".pt";
+        if (ours && name != model_file && name != optimizer_file) fs::remove(e.path());
+    }
+}
+
+CheckpointState load_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim::AdamW& optimizer,
+                                const TrainOptions& o) {
+    const fs::path state_path = fs::path(dir) / "state.json";
+    if (!fs::is_regular_file(state_path)) throw InputError("--resume: no checkpoint at " + state_path.string());
+    nlohmann::json state;
+    try {
+        state = nlohmann::json::parse(read_file(state_path.string()));
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(state_path.string() + ": not a training state (" + e.what() + ")");
+    }
+    const auto& a = state.at("options");
+    if (a.at("layers") != o.arch.layers || a.at("latent") != o.arch.latent || a.at("ff") != o.arch.ff ||
+        a.at("heads") != o.arch.heads)
+        throw InputError("--resume: the checkpoint's architecture (layers " + a.at("layers").dump() + ", latent " +
+                         a.at("latent").dump() + ", ff " + a.at("ff").dump() + ", heads " + a.at("heads").dump() +
+                         ") differs from the options");
+    torch::load(model, (fs::path(dir) / state.value("model_file", std::string("model.pt"))).string());
+    torch::load(optimizer, (fs::path(dir) / state.value("optimizer_file", std::string("optimizer.pt"))).string());
+    CheckpointState c;
+    c.epoch = state.at("epoch").get<int>();
+    c.steps = state.at("steps").get<long long>();
+    c.seconds = state.at("seconds").get<double>();
+    c.world_size = state.value("world_size", 1);
+    c.global_batch = state.value("global_batch", a.at("batch").get<int>());
+    c.history = history_from_json(state.at("history"));
+    return c;
+}
+
+std::string optimizer_bytes(torch::optim::AdamW& optimizer) {
+    std::ostringstream out;
+    torch::save(optimizer, out);
+    return out.str();
+}
+
+void load_optimizer_bytes(torch::optim::AdamW& optimizer, const std::string& bytes) {
+    std::istringstream in(bytes);
+    torch::load(optimizer, in);
 }
 
 }  // namespace tv::training

@@ -1,6 +1,7 @@
 // losses.cpp: the TEMOS losses of a batch and the validation limb speed (see train_torch.h).
 #include "train/train_torch.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -13,28 +14,33 @@ namespace F = torch::nn::functional;
 
 namespace {
 
-// KL(N(mu_q, s_q) || N(mu_p, s_p)) elementwise, mean over all elements (torch.distributions'
-// kl_divergence(...).mean()).
+// KL(N(mu_q, s_q) || N(mu_p, s_p)) elementwise; the sum over the global batch's [N, latent]
+// elements of these is torch.distributions' kl_divergence(...).mean() times N * latent.
 torch::Tensor kl_normal(const torch::Tensor& mu_q, const torch::Tensor& logvar_q, const torch::Tensor& mu_p,
                         const torch::Tensor& logvar_p) {
     const auto var_q = torch::exp(logvar_q), var_p = torch::exp(logvar_p);
-    return (0.5 * (logvar_p - logvar_q) + (var_q + (mu_q - mu_p).pow(2)) / (2 * var_p) - 0.5).mean();
+    return 0.5 * (logvar_p - logvar_q) + (var_q + (mu_q - mu_p).pow(2)) / (2 * var_p) - 0.5;
 }
 
 torch::Tensor kl_standard(const torch::Tensor& mu, const torch::Tensor& logvar) {
-    return (0.5 * (-logvar) + (torch::exp(logvar) + mu.pow(2)) / 2 - 0.5).mean();
+    return 0.5 * (-logvar) + (torch::exp(logvar) + mu.pow(2)) / 2 - 0.5;
 }
 
-// SmoothL1 between the frame-to-frame differences of decoded and real features, over the frame
-// pairs where both frames are real; `inv_std` [64] scales each dimension's differences to unit std.
-torch::Tensor velocity_loss(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
-                            const torch::Tensor& inv_std) {
+torch::Tensor smooth_l1_sum(const torch::Tensor& a, const torch::Tensor& b) {
+    return F::smooth_l1_loss(a, b, F::SmoothL1LossFuncOptions().reduction(torch::kSum));
+}
+
+// SmoothL1 between the frame-to-frame differences of decoded and real features, summed over the
+// frame pairs where both frames are real (mean over the 64 dimensions); `inv_std` [64] scales each
+// dimension's differences to unit std.
+torch::Tensor velocity_loss_sum(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
+                                const torch::Tensor& inv_std) {
     const auto pair = valid.slice(1, 1).logical_and(valid.slice(1, 0, -1)).to(torch::kFloat32);  // [B, T-1]
     const auto d_out = (out.slice(1, 1) - out.slice(1, 0, -1)) * inv_std;
     const auto d_real = (target.slice(1, 1) - target.slice(1, 0, -1)) * inv_std;
     const auto per_pair =
         F::smooth_l1_loss(d_out, d_real, F::SmoothL1LossFuncOptions().reduction(torch::kNone)).mean(-1);
-    return (per_pair * pair).sum() / pair.sum().clamp_min(1.0);
+    return (per_pair * pair).sum();
 }
 
 // Features [T, 64] of one decoded sequence (normalised) as a motion in the TEMOS frame.
@@ -67,24 +73,35 @@ torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<in
     return torch::tensor(inv);
 }
 
-Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainOptions& o,
+Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainOptions& o,
                       const torch::Tensor& velocity_inv_std) {
+    const Batch& batch = shard.batch;
+    const BatchNorms& n = shard.norms;
     const auto dt = model.textencoder->head(batch.words, batch.words_valid);
     const auto dm = model.motionencoder->forward(batch.features, batch.valid);
-    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
-    const auto zm = dm.mu + torch::exp(dm.logvar / 2) * torch::randn_like(dm.mu);
+    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * shard.noise_text;
+    const auto zm = dm.mu + torch::exp(dm.logvar / 2) * shard.noise_motion;
     const auto out_t = model.motiondecoder->forward(zt, batch.valid);
     const auto out_m = model.motiondecoder->forward(zm, batch.valid);
+    // Each term is this shard's part of the global batch's mean: summed over the shard and divided
+    // by the global count, so that the ranks' terms (and gradients) add up to the mean over the
+    // whole global batch. With one rank these are the plain means of the paper's recipe.
+    // Official quirk kept: the reconstruction mean runs over the padded [N, T, 64] tensor, padded
+    // frames included (they are 0 in both, the decoder masks its output), T the longest clip.
+    const double feature_elements = n.padded_frames * kNumFeatures;
+    const double latent_elements = n.clips * static_cast<double>(dt.mu.size(1));
     Losses l;
-    l.rec_text = F::smooth_l1_loss(out_t, batch.features);
-    l.rec_motion = F::smooth_l1_loss(out_m, batch.features);
-    l.kl = kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar) + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar) +
-           kl_standard(dt.mu, dt.logvar) + kl_standard(dm.mu, dm.logvar);
-    l.latent = F::smooth_l1_loss(zt, zm);
+    l.rec_text = smooth_l1_sum(out_t, batch.features) / feature_elements;
+    l.rec_motion = smooth_l1_sum(out_m, batch.features) / feature_elements;
+    l.kl = (kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar).sum() + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar).sum() +
+            kl_standard(dt.mu, dt.logvar).sum() + kl_standard(dm.mu, dm.logvar).sum()) /
+           latent_elements;
+    l.latent = smooth_l1_sum(zt, zm) / latent_elements;
     l.total = o.text_rec_weight * l.rec_text + l.rec_motion + o.kl_weight * l.kl + o.latent_weight * l.latent;
     if (o.velocity_weight > 0) {
-        l.velocity = velocity_loss(out_t, batch.features, batch.valid, velocity_inv_std) +
-                     velocity_loss(out_m, batch.features, batch.valid, velocity_inv_std);
+        l.velocity = (velocity_loss_sum(out_t, batch.features, batch.valid, velocity_inv_std) +
+                      velocity_loss_sum(out_m, batch.features, batch.valid, velocity_inv_std)) /
+                     std::max(1.0, n.velocity_pairs);
         l.total = l.total + o.velocity_weight * l.velocity;
     } else {
         l.velocity = torch::zeros({});
@@ -92,30 +109,23 @@ Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainO
     return l;
 }
 
-std::pair<double, double> validation_limb_ratios(net::TemosNetImpl& model, const std::vector<Sample>& samples,
-                                                 const FeatureStats& stats, const torch::Tensor& table, int batch,
-                                                 uint64_t seed) {
-    torch::manual_seed(seed);
-    double real = 0, motion_path = 0, text_path = 0;
-    for (size_t i = 0; i < samples.size(); i += batch) {
-        const std::vector<Sample> part(samples.begin() + static_cast<long>(i),
-                                       samples.begin() + static_cast<long>(std::min(samples.size(), i + batch)));
-        const Batch b = make_batch(part, stats, table);
-        const auto dm = model.motionencoder->forward(b.features, b.valid);
-        const auto dt = model.textencoder->head(b.words, b.words_valid);
-        const auto zt = dt.mu + torch::exp(dt.logvar / 2) * torch::randn_like(dt.mu);
-        const auto out_m = model.motiondecoder->forward(dm.mu, b.valid);
-        const auto out_t = model.motiondecoder->forward(zt, b.valid);
-        for (size_t k = 0; k < part.size(); ++k) {
-            const int T = part[k].frames;
-            const auto idx = static_cast<int64_t>(k);
-            real += body_stats(decoded_motion(b.features[idx], T, stats)).limb_speed;
-            motion_path += body_stats(decoded_motion(out_m[idx], T, stats)).limb_speed;
-            text_path += body_stats(decoded_motion(out_t[idx], T, stats)).limb_speed;
-        }
+LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shard, const std::vector<Sample>& samples,
+                                     const FeatureStats& stats) {
+    const Batch& b = shard.batch;
+    const auto dm = model.motionencoder->forward(b.features, b.valid);
+    const auto dt = model.textencoder->head(b.words, b.words_valid);
+    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * shard.noise_text;
+    const auto out_m = model.motiondecoder->forward(dm.mu, b.valid);
+    const auto out_t = model.motiondecoder->forward(zt, b.valid);
+    LimbSpeedSums sums;
+    for (size_t k = 0; k < shard.rows.size(); ++k) {
+        const int T = samples[shard.rows[k]].frames;
+        const auto idx = static_cast<int64_t>(k);
+        sums.real += body_stats(decoded_motion(b.features[idx], T, stats)).limb_speed;
+        sums.motion_path += body_stats(decoded_motion(out_m[idx], T, stats)).limb_speed;
+        sums.text_path += body_stats(decoded_motion(out_t[idx], T, stats)).limb_speed;
     }
-    if (real <= 0) return {0.0, 0.0};
-    return {motion_path / real, text_path / real};
+    return sums;
 }
 
 }  // namespace tv::training

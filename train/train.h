@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "train/distributed.h"
+
 namespace tv {
 
 // The architecture sizes `temos-viz train` takes (--layers, --latent, --ff, --heads); the defaults are
@@ -113,6 +115,9 @@ struct TrainOptions {
     bool float16_weights = true;  // bundle weights stored as F16 (half the size; checked to load)
     std::string command_line;     // recorded in the bundle's provenance
     bool progress_bar = true;     // \r progress on a terminal, one line every 30 s otherwise
+    // Data-parallel training (train/distributed.h): `batch` is then the batch of each rank, and a
+    // step trains on the global batch of batch x world_size clips. Only rank 0 logs and writes.
+    DistributedOptions distributed;
 };
 
 // Applies --quick: layers 1, latent 64, ff 128, heads 4, max 3 minutes unless given, batch 32.
@@ -138,20 +143,30 @@ struct TrainResult {
     bool stopped_by_time = false;
     std::string bundle_dir;
     long long parameters = 0;  // trainable
+    int world_size = 1;
 };
 
 // Trains (or resumes) and writes the bundle. `log` gets whole lines (progress bar redraws go to
 // stderr directly). Throws InputError for bad options or data.
 TrainResult train_temos(const TrainOptions& options, const std::function<void(const std::string&)>& log);
 
-// One measured training step configuration, for bench_train: mean seconds per step over `steps`
-// steps (after `warmup` untimed ones) of the full loss + backward + AdamW, on synthetic batches of
-// `batch` sequences of `frames` frames and 12-word texts, with the given architecture and threads.
+// One measured training step configuration, for `temos-viz train --bench` and --bench-scaling: mean
+// seconds per step over `steps` steps (after `warmup` untimed ones) of the full loss + backward +
+// gradient all-reduce + AdamW, on a synthetic global batch of `batch` sequences of `frames` frames
+// and `words`-word texts, with the given architecture and threads; with `distributed` set, each
+// rank trains its share of the global batch as in training.
 struct StepBenchmark {
     ArchSizes arch;
     int batch = 32, frames = 60, words = 12, threads = 1;
     int warmup = 3, steps = 10;
+    DistributedOptions distributed;
 };
-double benchmark_train_step(const StepBenchmark& config);
+struct StepBenchmarkResult {
+    double seconds_per_step = 0;
+    double all_reduce_seconds_per_step = 0;  // packing, Gloo all-reduce and unpacking
+    double all_reduce_bytes_per_step = 0;    // bytes each rank contributes
+    int world_size = 1;
+};
+StepBenchmarkResult benchmark_train_step(const StepBenchmark& config);
 
 }  // namespace tv

@@ -48,6 +48,26 @@ struct Batch {
 
 Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table);
 
+// What the losses of a global batch are normalised by (all ranks' shards together).
+struct BatchNorms {
+    double clips = 0;           // N
+    double padded_frames = 0;   // N x the longest clip's frames
+    double velocity_pairs = 0;  // frame pairs within clips, summed
+};
+
+// One rank's part of a global batch: the clips at rows rank, rank + world, ... (interleaved, so
+// that the length-sorted batch splits into shards of similar lengths), padded to its own longest
+// clip; with the global batch's normalisers and this shard's rows of the global batch's latent
+// noise (drawn from `noise_seed` for all N rows, so a clip gets the same noise at any world size).
+struct Shard {
+    std::vector<int> rows;  // indices into the global batch
+    Batch batch;            // undefined tensors when `rows` is empty
+    BatchNorms norms;
+    torch::Tensor noise_text, noise_motion;  // [rows, latent]
+};
+Shard make_shard(const std::vector<Sample>& global, int rank, int world, const FeatureStats& stats,
+                 const torch::Tensor& table, int latent, uint64_t noise_seed);
+
 // The epoch's batches: shuffled clips, pools of 8 batches sorted by length, batch order shuffled.
 std::vector<std::vector<int>> epoch_batches(const std::vector<int>& clips, const MotionDataset& ds, int batch,
                                             std::mt19937_64& rng);
@@ -67,18 +87,21 @@ struct Losses {
     torch::Tensor total, rec_text, rec_motion, kl, latent, velocity;
 };
 
-Losses compute_losses(net::TemosNetImpl& model, const Batch& batch, const TrainOptions& o,
+// The losses of a shard of a global batch, each its share of the global batch's mean (the ranks'
+// shares add up to it; with one rank, the mean itself). Latent samples use the shard's noise.
+Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainOptions& o,
                       const torch::Tensor& velocity_inv_std);
 
-// Validation limb speed of both paths over that of the real clips (EpochRecord::val_limb_*): the
-// motion path decodes the encoder's mean, the text path one sample of each sentence (fixed seed).
-std::pair<double, double> validation_limb_ratios(net::TemosNetImpl& model, const std::vector<Sample>& samples,
-                                                 const FeatureStats& stats, const torch::Tensor& table, int batch,
-                                                 uint64_t seed);
+// Limb speed (motion/body_stats.h) summed over a shard's clips: real, decoded through the motion
+// path (the encoder's mean) and through the text path (one sample of the sentence). Summed over
+// ranks and divided, they give EpochRecord::val_limb_*.
+struct LimbSpeedSums {
+    double real = 0, motion_path = 0, text_path = 0;
+};
+LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shard, const std::vector<Sample>& samples,
+                                     const FeatureStats& stats);
 
 // [SECTION] Files (train/checkpoint.cpp)
-
-void save_torch_atomically(const std::function<void(const std::string&)>& save, const std::string& path);
 
 // --init: copies every parameter of a bundle of the same architecture into the model.
 void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o);
@@ -93,5 +116,28 @@ void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const M
 nlohmann::json history_json(const std::vector<EpochRecord>& h);
 
 std::vector<EpochRecord> history_from_json(const nlohmann::json& a);
+
+// Where a run stands, as OUT/checkpoint/state.json keeps it.
+struct CheckpointState {
+    int epoch = 0;           // last finished epoch
+    long long steps = 0;
+    double seconds = 0;      // of training, all sessions
+    int world_size = 1;      // of the run that wrote it (a resume may use another)
+    int global_batch = 32;
+    std::vector<EpochRecord> history;
+};
+
+// Writes the model, the optimiser and then state.json (atomically) into `dir`; the state names the
+// model and optimiser files it goes with, so a run killed at any moment leaves the previous
+// checkpoint or the new one, whole.
+void save_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim::AdamW& optimizer,
+                     const CheckpointState& state, const TrainOptions& o);
+// Loads the checkpoint in `dir` into model and optimiser; InputError naming the file when there is
+// none or its architecture differs from the options'.
+CheckpointState load_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim::AdamW& optimizer,
+                                const TrainOptions& o);
+// The optimiser's state as bytes and back (rank 0 hands a resumed state to the other ranks).
+std::string optimizer_bytes(torch::optim::AdamW& optimizer);
+void load_optimizer_bytes(torch::optim::AdamW& optimizer, const std::string& bytes);
 
 }  // namespace tv::training

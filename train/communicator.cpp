@@ -84,12 +84,14 @@ Communicator::~Communicator() = default;
 void Communicator::all_reduce_sum(const std::vector<torch::Tensor>& tensors, const char* what) {
     if (!options_.enabled() || tensors.empty()) return;
     const auto t0 = Clock::now();
-    // Buckets of consecutive tensors, each packed into one flat buffer.
+    // Buckets of consecutive tensors of one dtype, each packed into one flat buffer (a float64
+    // tensor among float32 gradients would otherwise promote the whole bucket and double its bytes).
     std::vector<std::pair<size_t, size_t>> ranges;  // [first, last) tensor of each bucket
     for (size_t i = 0; i < tensors.size();) {
         size_t j = i;
         int64_t bytes = 0;
-        while (j < tensors.size() && (j == i || bytes + tensors[j].nbytes() <= kBucketBytes))
+        while (j < tensors.size() && (j == i || (bytes + static_cast<int64_t>(tensors[j].nbytes()) <= kBucketBytes &&
+                                                 tensors[j].scalar_type() == tensors[i].scalar_type())))
             bytes += static_cast<int64_t>(tensors[j++].nbytes());
         ranges.emplace_back(i, j);
         i = j;

@@ -385,7 +385,6 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     };
     const int world = comm.world_size();
     const int global_batch = o.batch * world;
-    keep_freed_blocks_for_reuse();
     torch::set_num_threads(o.threads);
     torch::manual_seed(o.seed);
     if (world > 1)
@@ -394,6 +393,10 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
             std::to_string(o.batch) + " per rank");
 
     const TrainingData d = load_training_data(o, log);
+    // Only now: loading leaves hundreds of MB of freed parse buffers, which go back to the system
+    // instead of scattering the steps' blocks over a fragmented heap.
+    malloc_trim(0);
+    keep_freed_blocks_for_reuse();
     check_ranks_agree(comm, agreement_fields(o, d));
 
     // Model and optimiser; rank 0 loads --init or --resume, and its weights go to every rank.

@@ -194,7 +194,7 @@ int run_train_bench(const TrainOptions& o) {
 int run_bench_one(const TrainOptions& o, const std::string& file) {
     StepBenchmark b;
     b.arch = o.arch;
-    b.batch = o.batch;
+    b.batch = o.batch * o.distributed.world_size;  // --batch is per rank; the benchmark takes the global batch
     b.threads = o.threads;
     b.steps = 20;
     b.distributed = o.distributed;

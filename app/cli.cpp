@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <functional>
 #include <map>
+#include <set>
 
 #include "motion/error.h"
 
@@ -71,8 +72,12 @@ void parse_size(const std::string& text, int& width, int& height) {
 CliParams parse_cli(const std::vector<std::string>& args) {
     CliParams p;
     ArgCursor cur(args);
+    std::set<std::string> seen;
     while (!cur.done()) {
         const std::string arg = cur.next();
+        // Every option but the motion sources takes effect once: a second one would silently win.
+        if (arg != "--motion" && arg != "--text" && !seen.insert(arg).second)
+            throw InputError(arg + ": given twice (give it once)");
         if (arg == "-h" || arg == "--help") p.help = true;
         else if (arg == "--headless") p.headless = true;
         else if (arg == "--verbose" || arg == "-v") p.verbose = true;
@@ -118,7 +123,7 @@ CliParams parse_cli(const std::vector<std::string>& args) {
         else if (arg == "--video") p.video_path = cur.value(arg);
         else if (arg == "--frame") {
             long long f = parse_integer(arg, cur.value(arg));
-            if (f < 0) throw InputError("--frame: must be >= 0");
+            if (f < 0 || f > 100000000) throw InputError("--frame: must be within 0..100000000, got " + std::to_string(f));
             p.frame = static_cast<int>(f);
         }
         else if (arg == "--time") {

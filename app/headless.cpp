@@ -1,9 +1,12 @@
 // headless.cpp: `temos-viz --headless`: gather motions from files and the model, then write the
 // requested outputs. Output paths are checked before any expensive work, so a bad path fails fast.
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "motion/error.h"
+#include "motion/file_io.h"
 #include "motion/foot_cleanup.h"
 #include "motion/import.h"
 #include "motion/motion_info.h"
@@ -43,6 +46,10 @@ int run_headless(const CliParams& params) {
         throw InputError("--headless: nothing to do (give --info, --export FILE or --render FILE)");
     if (!params.export_path.empty()) check_export_request(params);
     if (wants_render(params)) check_render_request(params);
+    std::vector<std::string> inputs = params.motion_files;
+    inputs.insert(inputs.end(), params.interpolate.begin(), params.interpolate.end());
+    for (const std::string& output : {params.export_path, params.render_path, params.video_path})
+        if (!output.empty()) check_output_is_not_input(output, inputs);
 
     const std::vector<Motion> motions = gather_motions(params);
     if (params.info)

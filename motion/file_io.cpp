@@ -27,6 +27,14 @@ void throw_input_error(const std::string& path, int line, const std::string& mes
 std::string read_file(const std::string& path) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw_input_error(path, 0, "is a directory, expected a file");
+    // A FIFO would block forever and a device (/dev/zero) never ends: only regular files are read.
+    const fs::file_status st = fs::status(path, ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+        throw_input_error(path, 0, "is not a regular file (a FIFO, device or socket), expected a file");
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > kMaxInputBytes)
+        throw_input_error(path, 0, "is " + std::to_string(size >> 20) + " MiB, more than the " +
+                                       std::to_string(kMaxInputBytes >> 20) + " MiB an input may have");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw_input_error(path, 0, std::string("cannot open: ") + std::strerror(errno));
     std::ostringstream ss;
@@ -39,12 +47,24 @@ void check_output_path(const std::string& path) {
     if (path.empty()) throw InputError("output path is empty");
     std::error_code ec;
     if (fs::is_directory(path, ec)) throw_input_error(path, 0, "is a directory, expected a file name");
+    // Replacing a symlink, FIFO or device with a regular file is never what was meant.
+    const fs::file_status st = fs::symlink_status(path, ec);
+    if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+        throw_input_error(path, 0, "exists and is not a regular file (a symlink, FIFO or device); remove it or "
+                                   "choose another name");
     fs::path parent = fs::path(path).parent_path();
     if (parent.empty()) parent = ".";
     if (!fs::is_directory(parent, ec))
         throw_input_error(path, 0, "output directory '" + parent.string() + "' does not exist");
     if (::access(parent.c_str(), W_OK) != 0)
         throw_input_error(path, 0, "output directory '" + parent.string() + "' is not writable");
+}
+
+void check_output_is_not_input(const std::string& output, const std::vector<std::string>& inputs) {
+    std::error_code ec;
+    for (const std::string& input : inputs)
+        if (fs::equivalent(output, input, ec))
+            throw_input_error(output, 0, "is also an input ('" + input + "'); writing it would destroy the input");
 }
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {

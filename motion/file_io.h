@@ -11,7 +11,12 @@
 
 namespace tv {
 
-// Reads a whole file; throws InputError naming the path when it is missing or unreadable.
+// The largest file read_file accepts (the biggest real inputs, converted checkpoints and the GloVe
+// package, are a few hundred MB).
+constexpr unsigned long long kMaxInputBytes = 4ULL << 30;
+
+// Reads a whole file; throws InputError naming the path when it is missing, unreadable, not a
+// regular file (a FIFO would block, a device never end) or larger than kMaxInputBytes.
 std::string read_file(const std::string& path);
 
 // Writes `bytes` to `path` via a temporary file + rename. Throws InputError (naming the path) when
@@ -19,8 +24,13 @@ std::string read_file(const std::string& path);
 void write_file_atomically(const std::string& path, const std::string& bytes);
 
 // Checks up front that `path` could be written (parent directory exists and is writable, path is
-// not a directory), so commands can refuse before doing expensive work. Throws InputError.
+// not a directory, nor an existing symlink, FIFO or device), so commands can refuse before doing
+// expensive work. Throws InputError.
 void check_output_path(const std::string& path);
+
+// Throws InputError when `output` is the same file as one of `inputs` (same device and inode,
+// symlinks resolved): an export over its own source would destroy it.
+void check_output_is_not_input(const std::string& output, const std::vector<std::string>& inputs);
 
 // Lower-case extension with the dot (".npy"), or "" when there is none.
 std::string file_extension(const std::string& path);

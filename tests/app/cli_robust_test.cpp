@@ -1,0 +1,101 @@
+// Robustness of the command line against inputs and outputs that would lose data or hang: an export
+// over its own source, a FIFO or a device given as a motion, an output path that is a symlink or a
+// FIFO, a flag given twice, a frame number beyond int. Each must exit 2 with a message naming the
+// file or flag, within seconds, and leave every existing file as it was.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace tv {
+namespace {
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Runs the CLI with a 30 s limit, so a hang fails the test instead of blocking it.
+int run_cli(const std::string& args, std::string* log) {
+    return test::run_command("timeout 30 " + std::string(TEMOS_VIZ_BINARY) + " " + args, log);
+}
+
+class CliRobust : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir = test::make_temp_dir("cli_robust");
+        source = dir + "/walk.bvh";
+        std::string log;
+        ASSERT_EQ(run_cli("--headless --text \"a person walks forward\" --seed 0 --duration 40f --export " + source,
+                          &log),
+                  0)
+            << log;
+        source_bytes = read_text(source);
+        ASSERT_FALSE(source_bytes.empty());
+    }
+    std::string dir, source, source_bytes;
+};
+
+TEST_F(CliRobust, AnExportOverItsOwnSourceIsRefusedAndTheSourceKept) {
+    std::string log;
+    EXPECT_EQ(run_cli("--headless --motion " + source + " --export " + source, &log), 2) << log;
+    EXPECT_NE(log.find("is also an input"), std::string::npos) << log;
+    // Through a second name of the same file, too.
+    fs::create_symlink(source, dir + "/alias.bvh");
+    EXPECT_EQ(run_cli("--headless --motion " + dir + "/alias.bvh --render " + source, &log), 2) << log;
+    EXPECT_EQ(read_text(source), source_bytes);
+}
+
+TEST_F(CliRobust, AFifoOrADeviceAsAMotionExitsTwoWithoutHanging) {
+    std::string log;
+    const std::string fifo = dir + "/pipe.bvh";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(run_cli("--headless --motion " + fifo + " --info", &log), 2) << log;
+    EXPECT_NE(log.find("pipe.bvh: is not a regular file"), std::string::npos) << log;
+    // /dev/zero under a motion file's name: it would be read until memory runs out.
+    fs::create_symlink("/dev/zero", dir + "/zero.npy");
+    EXPECT_EQ(run_cli("--headless --motion " + dir + "/zero.npy --info", &log), 2) << log;
+    EXPECT_NE(log.find("zero.npy: is not a regular file"), std::string::npos) << log;
+}
+
+TEST_F(CliRobust, AnOutputThatIsASymlinkOrAFifoIsRefusedAndLeftAlone) {
+    std::string log;
+    const std::string link = dir + "/link.bvh";
+    fs::create_symlink(source, link);
+    EXPECT_EQ(run_cli("--headless --text \"a person runs\" --export " + link, &log), 2) << log;
+    EXPECT_NE(log.find("link.bvh: exists and is not a regular file"), std::string::npos) << log;
+    EXPECT_TRUE(fs::is_symlink(link));
+    EXPECT_EQ(read_text(source), source_bytes);
+    const std::string fifo = dir + "/out.npy";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(run_cli("--headless --motion " + source + " --export " + fifo, &log), 2) << log;
+    EXPECT_NE(log.find("out.npy: exists and is not a regular file"), std::string::npos) << log;
+    EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+}
+
+TEST_F(CliRobust, AFlagGivenTwiceAndAFrameBeyondIntExitTwoNamingTheFlag) {
+    std::string log;
+    EXPECT_EQ(run_cli("--headless --motion " + source + " --export " + dir + "/a.npy --export " + dir + "/b.npy", &log),
+              2)
+        << log;
+    EXPECT_NE(log.find("--export: given twice"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(dir + "/a.npy"));
+    EXPECT_FALSE(fs::exists(dir + "/b.npy"));
+    EXPECT_EQ(run_cli("--headless --motion " + source + " --frame 4294967296 --render " + dir + "/f.png", &log), 2)
+        << log;
+    EXPECT_NE(log.find("--frame: must be within"), std::string::npos) << log;
+    // Motions stay repeatable.
+    EXPECT_EQ(run_cli("--headless --motion " + source + " --motion " + source + " --info", &log), 0) << log;
+}
+
+}  // namespace
+}  // namespace tv

@@ -10,8 +10,8 @@ Where the inputs come from (the official release, github.com/Mathux/TEMOS):
          prepare/download_pretrained_models.sh (pretrained_models.tgz, md5
          201c4344ac70bce60035fdf46dc8c247); holds checkpoints/last.ckpt
          and .hydra/config.yaml. Only the kit-mmm-xyz run (MMM skeleton, rifke features) fits.
-  STATS  deps/transforms/joints2jfeats/rifke/kit-mmm-xyz   in the release's repository (mean.pt,
-         std.pt: the feature statistics, which are not inside the checkpoint).
+  STATS  deps/transforms/joints2jfeats/rifke/kit-mmm-xyz   in the release's repository
+         (jfeats_mean.pt, jfeats_std.pt: the feature statistics, which are not inside the checkpoint).
   VOCAB  vocab.txt of distilbert-base-uncased (30522 lines, md5 64800d5d8528ce344256daf115d4965e).
 
 The one command:
@@ -411,10 +411,10 @@ def convert(args):
 
     arch = infer_architecture(state, ckpt_path)
     weights, dropped = select_weights(state, ckpt_path)
-    mean = read_stats(args.stats, "mean.pt")
-    std = read_stats(args.stats, "std.pt")
+    mean = read_stats(args.stats, "jfeats_mean.pt")
+    std = read_stats(args.stats, "jfeats_std.pt")
     if not (std > 0).all():
-        raise InputError(f"{os.path.join(args.stats, 'std.pt')}: has values <= 0")
+        raise InputError(f"{os.path.join(args.stats, 'jfeats_std.pt')}: has values <= 0")
     vocab = read_vocab(args.vocab, arch["distilbert"]["vocab_size"])
 
     facts = hydra_facts(run_dir)

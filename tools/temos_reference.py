@@ -352,8 +352,8 @@ def make_checkpoint(args):
                 "data:\n  dataname: kit-mmm-xyz\n  framerate: 12.5\n")
     stats = os.path.join(args.out, "deps", "transforms", "joints2jfeats", "rifke", "kit-mmm-xyz")
     os.makedirs(stats, exist_ok=True)
-    torch.save(torch.tensor(MEAN, dtype=torch.float32), os.path.join(stats, "mean.pt"))
-    torch.save(torch.tensor(STD, dtype=torch.float32), os.path.join(stats, "std.pt"))
+    torch.save(torch.tensor(MEAN, dtype=torch.float32), os.path.join(stats, "jfeats_mean.pt"))
+    torch.save(torch.tensor(STD, dtype=torch.float32), os.path.join(stats, "jfeats_std.pt"))
     print(run)
 
 

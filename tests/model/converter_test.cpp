@@ -69,8 +69,8 @@ def make(root, edit):
     sd["_losses.losses_train.total"] = torch.tensor(0.0)
     run = os.path.join(root, "run"); os.makedirs(os.path.join(run, "checkpoints"), exist_ok=True)
     stats = os.path.join(root, "stats"); os.makedirs(stats, exist_ok=True)
-    torch.save(torch.zeros(64), os.path.join(stats, "mean.pt"))
-    torch.save(torch.ones(64), os.path.join(stats, "std.pt"))
+    torch.save(torch.zeros(64), os.path.join(stats, "jfeats_mean.pt"))
+    torch.save(torch.ones(64), os.path.join(stats, "jfeats_std.pt"))
     with open(os.path.join(root, "vocab.txt"), "w") as f:
         f.write("[PAD]\n[UNK]\n[CLS]\n[SEP]\nwalk\n")
     ns = dict(sd=sd, root=root, run=run, stats=stats, torch=torch, os=os)
@@ -140,9 +140,9 @@ TEST(Converter, BadInputsExitTwoNamingTheFile) {
         {"notemos", "del sd['textencoder.mu_token']"},
         {"amass", "sd['motiondecoder.final_layer.weight'] = torch.randn(63, 8)"},
         {"vocab", "open(os.path.join(root, 'vocab.txt'), 'w').write('[PAD]\\n[UNK]\\n[CLS]\\n[SEP]\\n')"},
-        {"stats", "os.remove(os.path.join(stats, 'std.pt'))"},
-        {"badstd", "torch.save(torch.zeros(64), os.path.join(stats, 'std.pt'))"},
-        {"shortmean", "torch.save(torch.zeros(63), os.path.join(stats, 'mean.pt'))"},
+        {"stats", "os.remove(os.path.join(stats, 'jfeats_std.pt'))"},
+        {"badstd", "torch.save(torch.zeros(64), os.path.join(stats, 'jfeats_std.pt'))"},
+        {"shortmean", "torch.save(torch.zeros(63), os.path.join(stats, 'jfeats_mean.pt'))"},
         {"pe", "sd['motiondecoder.sequence_pos_encoding.pe'] = torch.randn(50, 1, 8)"},
         {"intweight", "sd['textencoder.mu_token'] = torch.arange(8)"},
         {"norun", ""}, // the driver points --run at a missing directory
@@ -162,9 +162,9 @@ TEST(Converter, BadInputsExitTwoNamingTheFile) {
     expect_case("notemos", "tensor 'textencoder.mu_token' missing: not a TEMOS kit-mmm-xyz checkpoint");
     expect_case("amass", "the decoder outputs 63 features per frame");
     expect_case("vocab", "vocab/vocab.txt: 4 tokens, but the checkpoint's DistilBERT has 5 word embeddings");
-    expect_case("stats", "stats/stats/std.pt: missing");
-    expect_case("badstd", "badstd/stats/std.pt: has values <= 0");
-    expect_case("shortmean", "shortmean/stats/mean.pt: has shape [63], expected [64]");
+    expect_case("stats", "stats/stats/jfeats_std.pt: missing");
+    expect_case("badstd", "badstd/stats/jfeats_std.pt: has values <= 0");
+    expect_case("shortmean", "shortmean/stats/jfeats_mean.pt: has shape [63], expected [64]");
     expect_case("pe", "tensor 'motiondecoder.sequence_pos_encoding.pe' differs from the sinusoidal table");
     expect_case("norun", "norun/nope: not a directory");
     expect_case("intweight", "tensor 'textencoder.mu_token' has dtype torch.int64, expected a float tensor");

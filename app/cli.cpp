@@ -113,13 +113,16 @@ CliParams parse_cli(const std::vector<std::string>& args) {
         else if (arg == "--export") p.export_path = cur.value(arg);
         else if (arg == "--features") p.export_features = true;
         else if (arg == "--fps-out") {
-            p.fps_out = parse_number(arg, cur.value(arg));
-            if (p.fps_out <= 0 || p.fps_out > 1000) throw InputError("--fps-out: must be within (0, 1000]");
+            const std::string text = cur.value(arg);
+            p.fps_out = parse_number(arg, text);
+            if (!(p.fps_out >= 0.1 && p.fps_out <= 1000))
+                throw InputError("--fps-out: must be within 0.1..1000 frames per second, got " + text);
         }
         else if (arg == "--exact") p.exact = true;
         else if (arg == "--clean-feet") p.clean_feet = true;
         else if (arg == "--render") p.render_path = cur.value(arg);
         else if (arg == "--frames") p.frames_dir = cur.value(arg);
+        else if (arg == "--overwrite") p.overwrite = true;
         else if (arg == "--video") p.video_path = cur.value(arg);
         else if (arg == "--frame") {
             long long f = parse_integer(arg, cur.value(arg));
@@ -190,7 +193,8 @@ Outputs:
   --clean-feet            lock planted feet in place (two-bone IK on the legs) before rendering and
                           export; off by default, so raw model output is what you see. glTF records it
   --render FILE.png       a still image
-  --frames DIR            every frame as a numbered PNG
+  --frames DIR            every frame as a numbered PNG (DIR new or empty, or --overwrite)
+  --overwrite             let --frames write into a folder that already holds files
   --video FILE.mp4        a video through ffmpeg (when installed)
 
 Rendering:

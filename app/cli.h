@@ -51,6 +51,7 @@ struct CliParams {
     bool clean_feet = false;  // --clean-feet: lock planted feet (motion/foot_cleanup.h) before any output
     std::string render_path;
     std::string frames_dir;
+    bool overwrite = false;  // --frames into a non-empty folder
     std::string video_path;
 
     // Rendering.

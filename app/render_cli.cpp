@@ -175,6 +175,10 @@ void check_render_request(const CliParams& params) {
                 throw InputError("--frames: cannot create '" + params.frames_dir + "' (parent not writable)");
         } else if (::access(params.frames_dir.c_str(), W_OK) != 0) {
             throw InputError("--frames: directory '" + params.frames_dir + "' is not writable");
+        } else if (!std::filesystem::is_empty(params.frames_dir) && !params.overwrite) {
+            // An earlier, longer sequence would leave its stale frames beside the new ones.
+            throw InputError("--frames: directory '" + params.frames_dir +
+                             "' is not empty (choose an empty one, or pass --overwrite to write into it)");
         }
     }
     if (!params.video_path.empty()) {

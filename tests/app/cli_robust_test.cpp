@@ -1,6 +1,7 @@
 // Robustness of the command line against inputs and outputs that would lose data or hang: an export
 // over its own source, a FIFO or a device given as a motion, an output path that is a symlink or a
-// FIFO, a flag given twice, a frame number beyond int. Each must exit 2 with a message naming the
+// FIFO, a flag given twice, a frame number beyond int, a frame rate of 1e-300, frames written into
+// a folder of older frames. Each must exit 2 with a message naming the
 // file or flag, within seconds, and leave every existing file as it was.
 #include <gtest/gtest.h>
 
@@ -93,8 +94,24 @@ TEST_F(CliRobust, AFlagGivenTwiceAndAFrameBeyondIntExitTwoNamingTheFlag) {
     EXPECT_EQ(run_cli("--headless --motion " + source + " --frame 4294967296 --render " + dir + "/f.png", &log), 2)
         << log;
     EXPECT_NE(log.find("--frame: must be within"), std::string::npos) << log;
+    EXPECT_EQ(run_cli("--headless --motion " + source + " --fps-out 1e-300 --export " + dir + "/slow.bvh", &log), 2)
+        << log;
+    EXPECT_NE(log.find("--fps-out: must be within 0.1..1000"), std::string::npos) << log;
     // Motions stay repeatable.
     EXPECT_EQ(run_cli("--headless --motion " + source + " --motion " + source + " --info", &log), 0) << log;
+}
+
+TEST_F(CliRobust, FramesIntoAFolderOfOlderFramesNeedOverwrite) {
+    std::string log;
+    const std::string frames = dir + "/frames";
+    fs::create_directories(frames);
+    { std::ofstream(frames + "/frame_00099.png") << "an older, longer run"; }
+    const std::string render = "--headless --motion " + source + " --size 64x36 --frames " + frames;
+    EXPECT_EQ(run_cli(render, &log), 2) << log;
+    EXPECT_NE(log.find("is not empty"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(frames + "/frame_00000.png"));
+    EXPECT_EQ(run_cli(render + " --overwrite", &log), 0) << log;
+    EXPECT_TRUE(fs::exists(frames + "/frame_00000.png"));
 }
 
 }  // namespace

@@ -91,6 +91,8 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     const double feature_elements = n.padded_frames * kNumFeatures;
     const double latent_elements = n.clips * static_cast<double>(dt.mu.size(1));
     Losses l;
+    l.decoded_text = out_t;
+    l.motion_mu = dm.mu;
     l.rec_text = smooth_l1_sum(out_t, batch.features) / feature_elements;
     l.rec_motion = smooth_l1_sum(out_m, batch.features) / feature_elements;
     l.kl = (kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar).sum() + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar).sum() +
@@ -109,14 +111,11 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     return l;
 }
 
-LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shard, const std::vector<Sample>& samples,
-                                     const FeatureStats& stats) {
+LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shard, const Losses& losses,
+                                     const std::vector<Sample>& samples, const FeatureStats& stats) {
     const Batch& b = shard.batch;
-    const auto dm = model.motionencoder->forward(b.features, b.valid);
-    const auto dt = model.textencoder->head(b.words, b.words_valid);
-    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * shard.noise_text;
-    const auto out_m = model.motiondecoder->forward(dm.mu, b.valid);
-    const auto out_t = model.motiondecoder->forward(zt, b.valid);
+    const auto out_m = model.motiondecoder->forward(losses.motion_mu, b.valid);
+    const auto& out_t = losses.decoded_text;
     LimbSpeedSums sums;
     for (size_t k = 0; k < shard.rows.size(); ++k) {
         const int T = samples[shard.rows[k]].frames;

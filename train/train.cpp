@@ -182,7 +182,8 @@ TrainingData load_training_data(const TrainOptions& o, const Logger& log) {
     }
     DatasetBuildOptions build;
     build.threads = std::max(1, std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
-    TrainingData d{load_or_build_dataset(data, o.cache, build, log)};
+    TrainingData d;
+    d.ds = load_or_build_dataset(data, o.cache, build, log);
     const MotionDataset& ds = d.ds;
     d.train_clips = o.only_clips.empty() ? ds.split_indices(Split::kTrain) : named_clips(ds, o.only_clips);
     d.val_clips = o.only_clips.empty() ? ds.split_indices(Split::kVal) : d.train_clips;
@@ -339,8 +340,9 @@ void validate(net::TemosNet& model, const std::vector<Sample>& val, const Traini
         const Shard shard = make_shard(part, comm.rank(), comm.world_size(), d.ds.stats, d.table_tensor, o.arch.latent,
                                        o.seed + 77 + i);
         if (shard.rows.empty()) continue;
-        sums.add(compute_losses(*model, shard, o, d.velocity_inv_std), static_cast<double>(part.size()));
-        const LimbSpeedSums l = validation_limb_speeds(*model, shard, part, d.ds.stats);
+        const Losses losses = compute_losses(*model, shard, o, d.velocity_inv_std);
+        sums.add(losses, static_cast<double>(part.size()));
+        const LimbSpeedSums l = validation_limb_speeds(*model, shard, losses, part, d.ds.stats);
         limbs.real += l.real;
         limbs.motion_path += l.motion_path;
         limbs.text_path += l.text_path;

@@ -85,6 +85,9 @@ torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<in
 
 struct Losses {
     torch::Tensor total, rec_text, rec_motion, kl, latent, velocity;
+    // What validation_limb_speeds reuses: the text path's decoded features and the motion
+    // encoder's mean.
+    torch::Tensor decoded_text, motion_mu;
 };
 
 // The losses of a shard of a global batch, each its share of the global batch's mean (the ranks'
@@ -98,8 +101,9 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
 struct LimbSpeedSums {
     double real = 0, motion_path = 0, text_path = 0;
 };
-LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shard, const std::vector<Sample>& samples,
-                                     const FeatureStats& stats);
+// `losses` are compute_losses' of the same shard (its text path is the one measured).
+LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shard, const Losses& losses,
+                                     const std::vector<Sample>& samples, const FeatureStats& stats);
 
 // [SECTION] Files (train/checkpoint.cpp)
 

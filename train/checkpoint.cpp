@@ -12,6 +12,17 @@ namespace tv::training {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// torch::save into path.tmp, then renamed over path: the file is the old one or the new one, whole.
+void save_torch_atomically(const std::function<void(const std::string&)>& save, const std::string& path) {
+    const std::string tmp = path + ".tmp";
+    save(tmp);
+    fs::rename(tmp, path);
+}
+
+}  // namespace
+
 void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
     const ModelBundle bundle = load_bundle(o.init_from);
     const auto& a = bundle.config.architecture;
@@ -107,10 +118,8 @@ void save_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim:
     fs::create_directories(dir);
     const std::string suffix = "-" + std::to_string(c.steps) + ".pt";
     const std::string model_file = "model" + suffix, optimizer_file = "optimizer" + suffix;
-    torch::save(model, (fs::path(dir) / (model_file + ".tmp")).string());
-    fs::rename(fs::path(dir) / (model_file + ".tmp"), fs::path(dir) / model_file);
-    torch::save(optimizer, (fs::path(dir) / (optimizer_file + ".tmp")).string());
-    fs::rename(fs::path(dir) / (optimizer_file + ".tmp"), fs::path(dir) / optimizer_file);
+    save_torch_atomically([&](const std::string& p) { torch::save(model, p); }, (fs::path(dir) / model_file).string());
+    save_torch_atomically([&](const std::string& p) { torch::save(optimizer, p); }, (fs::path(dir) / optimizer_file).string());
     nlohmann::json state;
     state["epoch"] = c.epoch;
     state["steps"] = c.steps;

@@ -9,21 +9,14 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
+#include "motion/file_io.h"
 #include "tests/test_support.h"
 
 namespace fs = std::filesystem;
 
 namespace tv {
 namespace {
-
-std::string read_text(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 // Runs the CLI with a 30 s limit, so a hang fails the test instead of blocking it.
 int run_cli(const std::string& args, std::string* log) {
@@ -40,7 +33,7 @@ protected:
                           &log),
                   0)
             << log;
-        source_bytes = read_text(source);
+        source_bytes = read_file(source);
         ASSERT_FALSE(source_bytes.empty());
     }
     std::string dir, source, source_bytes;
@@ -53,7 +46,7 @@ TEST_F(CliRobust, AnExportOverItsOwnSourceIsRefusedAndTheSourceKept) {
     // Through a second name of the same file, too.
     fs::create_symlink(source, dir + "/alias.bvh");
     EXPECT_EQ(run_cli("--headless --motion " + dir + "/alias.bvh --render " + source, &log), 2) << log;
-    EXPECT_EQ(read_text(source), source_bytes);
+    EXPECT_EQ(read_file(source), source_bytes);
 }
 
 TEST_F(CliRobust, AFifoOrADeviceAsAMotionExitsTwoWithoutHanging) {
@@ -75,7 +68,7 @@ TEST_F(CliRobust, AnOutputThatIsASymlinkOrAFifoIsRefusedAndLeftAlone) {
     EXPECT_EQ(run_cli("--headless --text \"a person runs\" --export " + link, &log), 2) << log;
     EXPECT_NE(log.find("link.bvh: exists and is not a regular file"), std::string::npos) << log;
     EXPECT_TRUE(fs::is_symlink(link));
-    EXPECT_EQ(read_text(source), source_bytes);
+    EXPECT_EQ(read_file(source), source_bytes);
     const std::string fifo = dir + "/out.npy";
     ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
     EXPECT_EQ(run_cli("--headless --motion " + source + " --export " + fifo, &log), 2) << log;

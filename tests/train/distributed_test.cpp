@@ -80,17 +80,25 @@ std::string read_text(const std::string& path) {
     return s.str();
 }
 
-// A TCP port nobody listens on now (bound and released).
-int free_port() {
+// A TCP socket bound to `address` on a free port (its number in *port), listening when asked.
+int bound_socket(uint32_t address, bool listening, int* port) {
     const int fd = socket(AF_INET, SOCK_STREAM, 0);
     sockaddr_in a{};
     a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    a.sin_addr.s_addr = htonl(address);
+    if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return -1;
+    if (listening) listen(fd, 1);
     socklen_t n = sizeof a;
     getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-    close(fd);
-    return ntohs(a.sin_port);
+    *port = ntohs(a.sin_port);
+    return fd;
+}
+
+// A TCP port nobody listens on now (bound and released).
+int free_port() {
+    int port = 0;
+    close(bound_socket(INADDR_LOOPBACK, false, &port));
+    return port;
 }
 
 std::string rank_variables(int rank, int port) {
@@ -183,15 +191,10 @@ TEST_F(Distributed, RendezvousAndOptionMistakesExitWithTwoNamingTheOption) {
     EXPECT_NE(log.find("--master"), std::string::npos) << log;
 
     // The port is taken: rank 0 cannot serve the rendezvous.
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_ANY);
-    ASSERT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-    listen(fd, 1);
-    socklen_t n = sizeof a;
-    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
-    EXPECT_EQ(test::run_command("env " + rank_variables(0, ntohs(a.sin_port)) + " " + lone, &log), 2) << log;
+    int taken = 0;
+    const int fd = bound_socket(INADDR_ANY, true, &taken);
+    ASSERT_GE(fd, 0);
+    EXPECT_EQ(test::run_command("env " + rank_variables(0, taken) + " " + lone, &log), 2) << log;
     EXPECT_NE(log.find("--master / MASTER_PORT"), std::string::npos) << log;
     close(fd);
 

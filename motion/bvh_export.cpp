@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
+#include "motion/display_transform.h"
 #include "motion/error.h"
 #include "motion/export_frame.h"
 #include "motion/file_io.h"
@@ -61,9 +63,11 @@ void append_joint(std::string& out, const RestSkeleton& rest, int joint, int dep
     out += inner + (joint == kRoot || exact ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
                                             : "CHANNELS 3 Zrotation Xrotation Yrotation\n");
     if (joint_is_leaf(joint)) {
-        // End Site half a bone further along the leaf's own bone direction.
+        // End Site half a bone further along the leaf's own bone direction; the head's at the top
+        // of the head ball (display_transform.h), so that BVH tools show the body's full height.
+        const glm::vec3 along = glm::normalize(rest.offsets[joint]);
         out += inner + "End Site\n" + inner + "{\n";
-        append_offset(out, inner + "  ", 0.5f * rest.offsets[joint]);
+        append_offset(out, inner + "  ", joint == kBUN ? 2.0f * kDisplayHeadRadius * along : 0.5f * rest.offsets[joint]);
         out += inner + "}\n";
     }
     for (int c = 0; c < kNumJoints; ++c)

@@ -4,7 +4,16 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <glm/geometric.hpp>
+
 namespace tv {
+
+glm::vec3 display_head_centre(const glm::vec3& lower_neck, const glm::vec3& upper_neck) {
+    const glm::vec3 neck = upper_neck - lower_neck;
+    const float length = glm::length(neck);
+    const glm::vec3 up = length > 1e-6f ? neck / length : glm::vec3(0.0f, 1.0f, 0.0f);
+    return upper_neck + kDisplayHeadRadius * up;
+}
 
 float motion_min_height(const Motion& motion) {
     if (motion.joints.empty()) return 0.0f;

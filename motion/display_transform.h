@@ -5,8 +5,14 @@
 // used by the renderer's input and the glTF/BVH exporters (and the importers going back):
 //   display = (-x, y, z) * kDisplayScale
 // The x -> -x flip undoes the mirror (the body keeps facing +Z, its right side moves to -X as in
-// any right-handed Y-up viewer), and 1/640 m per unit is the official renderer's 0.75/480, which
-// shows the normalised MMM body (root ~540 units) as an average ~1.7 m SMPL-sized figure.
+// any right-handed Y-up viewer).
+//
+// The scale: MMM data are normalised to the performer's size (a "1000-unit" body; the reference
+// model's head segment, kMmmHeadLength, ends 130 units above BUN). Nothing records that size, so
+// temos-viz shows and exports every body at one adult scale, 1.8 mm per unit: standing clips of
+// the data measure 930-955 units from the floor to the top of the head, 1.67-1.72 m. (The
+// official renderer's 1/640 m made them 1.5 m tall, the head ball at chin height.) The metrics
+// keep the paper's metres, units / 1000 (motion/metrics.h).
 #pragma once
 
 #include <vector>
@@ -17,7 +23,13 @@
 
 namespace tv {
 
-constexpr float kDisplayScale = 1.0f / 640.0f;  // metres per MMM unit on screen and in exports
+constexpr float kDisplayScale = 1.8e-3f;  // metres per MMM unit on screen and in exports
+
+// The head ball of the renderer and the exporters: its diameter is the MMM head length, it sits on
+// the upper neck (BUN) and points along the neck (BLN -> BUN).
+constexpr float kDisplayHeadRadius = 0.5f * kMmmHeadLength * kDisplayScale;
+// Its centre for neck joints in the display frame (straight up when the neck has no length).
+glm::vec3 display_head_centre(const glm::vec3& lower_neck, const glm::vec3& upper_neck);
 
 inline glm::vec3 temos_to_display(const glm::vec3& p) {
     return glm::vec3(-p.x * kDisplayScale, p.y * kDisplayScale, p.z * kDisplayScale);

@@ -3,7 +3,7 @@
 // TEMOS motions live in the mirrored TEMOS frame in MMM units (motion.h). Exported files are in
 // the frame every animation tool expects: metres, Y up, the body facing +Z at the first frame with
 // its left side at +X, the first frame's root above the origin, the lowest joint on the floor
-// y = 0. This header does that once for both exporters (the mirror fix and the 1/640 scale are the
+// y = 0. This header does that once for both exporters (the mirror fix and the 1.7 mm-per-unit scale are the
 // display transform of display_transform.h), after validating the input and resampling it to the
 // requested output rate.
 #pragma once

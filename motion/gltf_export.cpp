@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "motion/display_transform.h"
 #include "motion/error.h"
 #include "motion/export_frame.h"
 #include "motion/file_io.h"
@@ -37,10 +38,10 @@ double srgb_to_linear(float c) {
     return c <= 0.04045f ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 
-// Stick-figure sizes in metres (the export frame is metric; the body is ~1.7 m tall).
+// Stick-figure sizes in metres (the export frame is metric; the body is 1.7 m tall); the head ball
+// is display_transform.h's.
 constexpr float kBoneRadius = 0.014f;
 constexpr float kJointRadius = 0.024f;
-constexpr float kHeadRadius = 0.06f;
 
 // Appends typed arrays to the single buffer, one buffer view per accessor.
 class BufferWriter {
@@ -269,7 +270,10 @@ void add_skeleton_and_body(tinygltf::Model& model, BufferWriter& writer, const R
     // the bone's parent joint, whose rotation moves it), coloured by chain.
     Geometry chains[kNumChains];
     for (int j = 0; j < kNumJoints; ++j) {
-        add_ball(chains[joint_chain(j)], rest.world[j], j == kBUN ? kHeadRadius : kJointRadius, j);
+        if (j == kBUN)
+            add_ball(chains[joint_chain(j)], display_head_centre(rest.world[kBLN], rest.world[kBUN]), kDisplayHeadRadius, j);
+        else
+            add_ball(chains[joint_chain(j)], rest.world[j], kJointRadius, j);
         const int p = joint_parent(j);
         if (p >= 0) add_prism(chains[joint_chain(j)], rest.world[p], rest.world[j], kBoneRadius, p);
     }

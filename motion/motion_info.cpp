@@ -9,15 +9,13 @@
 #include <glm/common.hpp>
 
 #include "motion/display_transform.h"
-#include "motion/features.h"
+#include "motion/error.h"
 #include "motion/foot_contact.h"
 #include "motion/format.h"
+#include "motion/rotation_solver.h"
 
 namespace tv {
 namespace {
-
-constexpr double kMmmBunAboveFootJoints = 784.0;  // MMM reference: BUN 804, lowest foot joint 20
-constexpr double kMmmStature = 1000.0;
 
 void line(std::string& out, const char* key, const std::string& value) {
     out += format("  %-14s %s\n", key, value.c_str());
@@ -25,15 +23,16 @@ void line(std::string& out, const char* key, const std::string& value) {
 
 }  // namespace
 
-double estimate_stature_m(const Motion& motion) {
-    const int T = motion.frames();
-    if (T == 0) return 0.0;
-    const double floor = soft_min_floor(motion);
-    std::vector<double> h(static_cast<size_t>(T));
-    for (int t = 0; t < T; ++t) h[static_cast<size_t>(t)] = motion.at(t, kBUN).y - floor;
-    const size_t k = std::min(h.size() - 1, static_cast<size_t>(std::floor(0.8 * static_cast<double>(h.size() - 1) + 0.5)));
-    std::nth_element(h.begin(), h.begin() + static_cast<long>(k), h.end());
-    return h[k] * (kMmmStature / kMmmBunAboveFootJoints) * kDisplayScale;
+double exported_height_m(const Motion& motion) {
+    try {
+        validate_motion_for_export(motion, "motion");
+        Motion display = motion;
+        display.joints = motion_to_display(motion);
+        const RestSkeleton rest = build_rest_skeleton({&display});
+        return display_head_centre(rest.world[kBLN], rest.world[kBUN]).y + kDisplayHeadRadius;
+    } catch (const InputError&) {
+        return 0.0;
+    }
 }
 
 std::string format_motion_info(const Motion& motion) {
@@ -60,9 +59,10 @@ std::string format_motion_info(const Motion& motion) {
         hi += glm::vec3(0.0f);
         line(out, "bounding box:", format("x %+.3f .. %+.3f  y %+.3f .. %+.3f  z %+.3f .. %+.3f m", lo.x, hi.x, lo.y,
                                           hi.y, lo.z, hi.z));
-        line(out, "extent:", format("%.3f x %.3f x %.3f m (display frame, 1/640 m per unit)", hi.x - lo.x,
-                                    hi.y - lo.y, hi.z - lo.z));
-        line(out, "stature:", format("%.2f m (estimated from the head height)", estimate_stature_m(motion)));
+        line(out, "extent:", format("%.3f x %.3f x %.3f m (joints, display frame, %.1f mm per unit)", hi.x - lo.x,
+                                    hi.y - lo.y, hi.z - lo.z, 1000.0 * kDisplayScale));
+        const double height = exported_height_m(motion);
+        if (height > 0.0) line(out, "height:", format("%.2f m (floor to the top of the head in the exports' rest pose)", height));
         const double skate = foot_skating_ratio(motion);
         line(out, "foot skating:", format("%.3f (%.1f%% of frames with a heel/toe in floor contact sliding over 2.5 cm per 1/12.5 s)",
                                           skate, 100.0 * skate));

@@ -43,6 +43,11 @@ int joint_from_code(const std::string& code);
 // The left/right counterpart of a joint (itself for the centre line), for mirroring.
 int joint_mirror(int joint);
 
+// The top of the head above BUN (the upper neck, the skeleton's last spine joint), in MMM units:
+// the MMM reference model's head segment, 130 of the normalised 1000-unit body. The 21 joints stop
+// at the neck, so the head is drawn and exported as a ball of this diameter on top of BUN.
+constexpr float kMmmHeadLength = 130.0f;
+
 // Foot joints the floor and foot-contact logic looks at: heels and toes.
 constexpr std::array<int, 4> kFootJoints = {kLMrot, kLF, kRMrot, kRF};
 

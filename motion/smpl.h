@@ -3,10 +3,12 @@
 // Used by the motion importer for HumanML3D-style joint arrays ([T,22,3] SMPL body joints or
 // [T,52,3] SMPL-H body + hands, metres, Y up, right-handed, body facing +Z) and the 73-joint SMPL-H
 // order of the TEMOS release (which has true heel vertices at 59 and 62).
-// Mapping: MMM joint j takes SMPL-H joint kSmplhForMmm[j]; positions are scaled by 640
-// (SMPL metres -> MMM units, the official 480/0.75) and mirrored x -> -x into the TEMOS frame (a
-// mirror image of the world, see display_transform.h), so that the display transform gives back
-// the original metres exactly.
+// Mapping: MMM joint j takes SMPL-H joint kSmplhForMmm[j]; positions are scaled by
+// 1 / kDisplayScale (SMPL metres -> MMM units) and mirrored x -> -x into the TEMOS frame (a mirror
+// image of the world, see display_transform.h), so that the display transform gives back the
+// original metres exactly: a body keeps its size in the viewer and the exports. (The release maps
+// by 640, its renderer's 1/640 m; that puts a 1.7 m SMPL body's head joint about 15 % above the
+// upper neck of the MMM data's bodies, where 1 / kDisplayScale puts it level with them.)
 //
 // Heels: 22/52-joint arrays have none. The heel is placed in the foot's own frame from the ankle A
 // and the foot (ball) joint F: with a = F - A, L = |a|, f = a / L, side s = normalise(f x up), foot
@@ -22,12 +24,13 @@
 
 #include <glm/vec3.hpp>
 
+#include "motion/display_transform.h"
 #include "motion/motion.h"
 #include "motion/npy.h"
 
 namespace tv {
 
-constexpr float kSmplToMmmScale = 640.0f;
+constexpr float kSmplToMmmScale = 1.0f / kDisplayScale;
 
 // SMPL-H (73-joint release order) index for each MMM joint 0..20.
 constexpr std::array<int, kNumJoints> kSmplhForMmm = {0,  3,  9, 12, 15, 16, 18, 20, 17, 19, 21,

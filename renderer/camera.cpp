@@ -165,7 +165,7 @@ Camera resolve_camera(const Camera& camera, const CameraScene& scene, float aspe
             break;
         case CameraMode::kFollow: {
             // Look at the body's middle (about the root height of the display-scale body).
-            c.target = glm::vec3(scene.current_root.x, scene.floor_y + 0.8f, scene.current_root.z);
+            c.target = glm::vec3(scene.current_root.x, scene.floor_y + 0.9f, scene.current_root.z);
             if (c.distance <= 0.0f) c.distance = 4.0f;
             // Back off as far as needed to keep every current pose in view (several motions).
             glm::vec3 right, up, back;

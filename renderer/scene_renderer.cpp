@@ -16,6 +16,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "motion/display_transform.h"
 #include "renderer/shader_sources.h"
 
 #include <stb_easy_font.h>
@@ -316,10 +317,10 @@ struct SceneRenderer::Impl {
             bones.push_back(make_instance(bone_matrix(a, b, style.bone_radius), chain_color(j)));
         }
         for (int j = 0; j < kNumJoints; ++j) {
-            const glm::vec3 p = m.at(f, j) + offset;
+            const bool head = j == kBUN;  // the head ball sits on the upper neck, as in the exports
+            const glm::vec3 p = (head ? display_head_centre(m.at(f, kBLN), m.at(f, kBUN)) : m.at(f, j)) + offset;
             glm::vec3 color = lighten(chain_color(j), 0.18f);
-            float radius = style.joint_radius;
-            if (j == kBUN) radius *= 2.4f;  // the head reads better as a ball
+            float radius = head ? kDisplayHeadRadius : style.joint_radius;
             if (scene.options.foot_contact && !m.feet.empty()) {
                 for (int k = 0; k < 4; ++k)
                     if (kFootJoints[k] == j) {

@@ -1,6 +1,6 @@
 // End-to-end tests of `temos-viz --headless --motion FILE --info` (the import side of issue 2):
 // on a real Bandai Namco walk the printed source duration equals the BVH header (Frames x Frame
-// Time) and the stature at display scale is 1.4..1.9 m; bad motion files exit 2 with one line
+// Time) and the exported height is an adult's, 1.6..1.8 m; bad motion files exit 2 with one line
 // naming the file (and line), and nothing is written when an export was asked for.
 #include <algorithm>
 #include <cmath>
@@ -77,9 +77,9 @@ TEST_F(CliInfo, BandaiWalkDurationAndStature) {
         EXPECT_GT(duration, (header.frames - 1) * header.frame_time - 0.08 - 1e-3) << out;
         EXPECT_EQ(number_after(out, R"(frames:\s+(\d+) at 12.5 fps)"),
                   std::floor((header.frames - 1) * header.frame_time * 12.5 + 1e-6) + 1) << out;
-        const double stature = number_after(out, R"(stature:\s+([0-9.]+) m)");
-        EXPECT_GE(stature, 1.4) << out;
-        EXPECT_LE(stature, 1.9) << out;
+        const double height = number_after(out, R"(height:\s+([0-9.]+) m)");
+        EXPECT_GE(height, 1.6) << out;
+        EXPECT_LE(height, 1.8) << out;
         EXPECT_FALSE(std::isnan(number_after(out, R"(foot skating:\s+([0-9.]+))"))) << out;
         EXPECT_NE(out.find("joints:        21"), std::string::npos) << out;
     }
@@ -91,9 +91,9 @@ TEST_F(CliInfo, CmuClip) {
     std::string out;
     ASSERT_EQ(run_headless("--motion " + data + "/fixtures/cmu/131_02.bvh --info", &out), 0) << out;
     EXPECT_NE(out.find("source frames: 1247 at 120 fps = 10.392 s"), std::string::npos) << out;
-    const double stature = number_after(out, R"(stature:\s+([0-9.]+) m)");
-    EXPECT_GE(stature, 1.4) << out;
-    EXPECT_LE(stature, 1.9) << out;
+    const double height = number_after(out, R"(height:\s+([0-9.]+) m)");
+    EXPECT_GE(height, 1.6) << out;
+    EXPECT_LE(height, 1.8) << out;
 }
 
 // --bvh-mapping FILE: a custom JSON joint mapping; its errors name the mapping file and field.

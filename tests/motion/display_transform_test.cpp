@@ -10,15 +10,27 @@ namespace tv {
 namespace {
 
 TEST(DisplayTransform, MirrorsXAndScalesToMetres) {
-    const glm::vec3 d = temos_to_display(glm::vec3(640.0f, 320.0f, -1280.0f));
-    EXPECT_FLOAT_EQ(d.x, -1.0f);
-    EXPECT_FLOAT_EQ(d.y, 0.5f);
-    EXPECT_FLOAT_EQ(d.z, -2.0f);
+    // 1.8 mm per unit.
+    const glm::vec3 d = temos_to_display(glm::vec3(1000.0f, 500.0f, -2000.0f));
+    EXPECT_FLOAT_EQ(d.x, -1.8f);
+    EXPECT_FLOAT_EQ(d.y, 0.9f);
+    EXPECT_FLOAT_EQ(d.z, -3.6f);
     const glm::vec3 back = display_to_temos(d);
-    EXPECT_NEAR(back.x, 640.0f, 1e-3);
-    EXPECT_NEAR(back.y, 320.0f, 1e-3);
-    EXPECT_NEAR(back.z, -1280.0f, 1e-3);
-    EXPECT_FLOAT_EQ(kDisplayScale * 640.0f, 1.0f);
+    EXPECT_NEAR(back.x, 1000.0f, 1e-3);
+    EXPECT_NEAR(back.y, 500.0f, 1e-3);
+    EXPECT_NEAR(back.z, -2000.0f, 1e-3);
+}
+
+TEST(DisplayTransform, HeadBallSitsOnTheNeckAndEndsAtTheMmmHeadTop) {
+    // Head segment of the MMM reference model: 130 units above BUN, i.e. 0.234 m.
+    EXPECT_NEAR(2.0f * kDisplayHeadRadius, 0.234f, 1e-6f);
+    const glm::vec3 c = display_head_centre({0.0f, 1.40f, 0.0f}, {0.0f, 1.45f, 0.0f});
+    EXPECT_NEAR(c.y + kDisplayHeadRadius, 1.45f + 0.234f, 1e-6f);
+    // A neck bent forward (+Z) tilts the head with it.
+    const glm::vec3 t = display_head_centre({0.0f, 1.40f, 0.0f}, {0.0f, 1.45f, 0.05f});
+    EXPECT_NEAR(t.z - 0.05f, t.y - 1.45f, 1e-6f);
+    // No neck length: straight up.
+    EXPECT_EQ(display_head_centre({1, 2, 3}, {1, 2, 3}), glm::vec3(1.0f, 2.0f + kDisplayHeadRadius, 3.0f));
 }
 
 TEST(DisplayTransform, BodyBecomesRightHandedAndHumanSized) {
@@ -34,10 +46,11 @@ TEST(DisplayTransform, BodyBecomesRightHandedAndHumanSized) {
     // Right-handed: for a person, (towards the left) x (up) = forward. Here +X x +Y = +Z.
     const glm::vec3 left = d[kLS] - d[kRS];
     EXPECT_GT(glm::cross(left, glm::vec3(0, 1, 0)).z, 0.0f);
-    // Root ~543 units: 0.85 m; head near 1.2 m: the mean pose of the normalised body.
-    EXPECT_NEAR(d[kRoot].y, (543.0f - motion_min_height(m)) / 640.0f, 0.01f);
-    EXPECT_GT(d[kBUN].y, 1.1f);
-    EXPECT_LT(d[kBUN].y, 1.4f);
+    // Root ~543 units: 0.98 m; the upper neck near 1.3 m: KIT's mean pose (over all its actions,
+    // bending ones included, so lower than a standing body's).
+    EXPECT_NEAR(d[kRoot].y, (543.0f - motion_min_height(m)) * kDisplayScale, 0.01f);
+    EXPECT_GT(d[kBUN].y, 1.2f);
+    EXPECT_LT(d[kBUN].y, 1.5f);
 }
 
 TEST(DisplayTransform, FloorAtZeroPutsTheLowestJointOnTheGround) {

@@ -16,6 +16,7 @@
 #include "motion/export_frame.h"
 #include "motion/file_io.h"
 #include "motion/import.h"
+#include "motion/motion_info.h"
 #include "tests/motion/synthetic_body.h"
 #include "tests/test_support.h"
 
@@ -170,6 +171,18 @@ TEST(GltfExport, StructureFollowsTheDesign) {
     for (size_t k = 1; k < fa.times.size(); ++k) EXPECT_GT(fa.times[k], fa.times[k - 1]);
     EXPECT_FLOAT_EQ(fa.times.back(), 39 / 12.5f);
     for (size_t i = 0; i < fa.rotation.size(); ++i) EXPECT_NEAR(glm::length(fa.rotation[i]), 1.0f, 1e-5f);
+}
+
+// The top of the mesh is the top of the head ball, at the height --info prints (motion_info.h); the
+// synthetic body's BUN stands 1.57 m above its heels in the T-pose.
+TEST(GltfExport, MeshTopIsTheHeadAtTheHeightInfoPrints) {
+    const std::vector<Motion> motions = two_samples();
+    const tinygltf::Model m = build_gltf_model(motions, {});
+    double top = -1.0;
+    for (const tinygltf::Primitive& prim : m.meshes[0].primitives)
+        top = std::max(top, m.accessors[prim.attributes.at("POSITION")].maxValues[1]);
+    EXPECT_NEAR(top, 0.95 + 0.62 + 2.0 * kDisplayHeadRadius, 1e-4);
+    EXPECT_NEAR(exported_height_m(motions[0]), top, 1e-4);
 }
 
 TEST(GltfExport, LeftAndRightAreDecidedGeometrically) {

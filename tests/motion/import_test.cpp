@@ -145,10 +145,10 @@ TEST(Import, NpySmplJoints) {
     EXPECT_FLOAT_EQ(m.fps, kTemosFps);
     EXPECT_DOUBLE_EQ(m.provenance.source_fps, 20.0);
     EXPECT_EQ(m.frames(), 26);  // 40 / 20 s = 2 s -> 2 * 12.5 + 1
-    // Pelvis (SMPL 0) at (-0.1, 1.0, z) m -> TEMOS (+64, 640, 640 z).
-    EXPECT_NEAR(m.at(0, kRoot).x, 64.0f, 1e-3);
-    EXPECT_NEAR(m.at(0, kRoot).y, 640.0f, 1e-3);
-    EXPECT_NEAR(m.at(25, kRoot).z, 640.0f * 0.05f * 40.0f, 0.01);
+    // Pelvis (SMPL 0) at (-0.1, 1.0, z) m -> TEMOS (+0.1, 1.0, z) / 1.8 mm.
+    EXPECT_NEAR(m.at(0, kRoot).x, 0.1f / 1.8e-3f, 1e-2);
+    EXPECT_NEAR(m.at(0, kRoot).y, 1.0f / 1.8e-3f, 1e-2);
+    EXPECT_NEAR(m.at(25, kRoot).z, 0.05f * 40.0f / 1.8e-3f, 0.05);
 }
 
 TEST(Import, KitFkeCsv) {

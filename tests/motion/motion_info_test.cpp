@@ -1,5 +1,5 @@
 // Tests of the --info summary (motion/motion_info.h): the fields, known values of the bounding box
-// and stature on constructed motions, and the figures on a real Bandai clip.
+// and height on constructed motions, and the figures on a real Bandai clip.
 #include "motion/motion_info.h"
 
 #include <cmath>
@@ -8,6 +8,7 @@
 
 #include "motion/display_transform.h"
 #include "motion/import.h"
+#include "tests/motion/synthetic_body.h"
 #include "tests/test_support.h"
 
 namespace tv {
@@ -25,17 +26,16 @@ Motion standing(int frames, float foot, float head) {
     return m;
 }
 
-TEST(MotionInfo, StatureOfTheMmmReferenceHeadHeight) {
-    // A head 784 units above the floor is the 1000-unit MMM body: 1000 / 640 m.
-    const Motion m = standing(10, 0.0f, 784.0f);
-    const double floor = 0.0 - std::log(0.5 + 1.0);  // soft-min floor of a constant foot height
-    const double expected = (784.0 - floor) / 784.0 * 1000.0 / 640.0;
-    EXPECT_NEAR(estimate_stature_m(m), expected, 1e-6);
-    // Half the frames crouching (head at 400): the 80th percentile keeps the standing height.
-    Motion c = m;
-    for (int t = 0; t < 5; ++t) c.at(t, kBUN).y = 400.0f;
-    EXPECT_NEAR(estimate_stature_m(c), expected, 1e-6);
-    EXPECT_EQ(estimate_stature_m(make_motion(0, kTemosFps)), 0.0);
+TEST(MotionInfo, HeightIsTheRestPoseHeadTop) {
+    // The synthetic body (tests/motion/synthetic_body.h): BUN 1.57 m above the heels when straight,
+    // whatever the frame does; the head ball adds its diameter.
+    const Motion walk = test::synthetic_walk(20);
+    EXPECT_NEAR(exported_height_m(walk), 1.57 + 2.0 * kDisplayHeadRadius, 1e-4);
+    Motion crouch = walk;
+    for (glm::vec3& p : crouch.joints) p.y *= 0.999f;  // still the same rest skeleton, to rounding
+    EXPECT_NEAR(exported_height_m(crouch), exported_height_m(walk), 2e-3);
+    EXPECT_EQ(exported_height_m(make_motion(0, kTemosFps)), 0.0);
+    EXPECT_NE(format_motion_info(walk).find("height:        1.80 m"), std::string::npos) << format_motion_info(walk);
 }
 
 TEST(MotionInfo, FieldsAndBoundingBox) {
@@ -51,10 +51,9 @@ TEST(MotionInfo, FieldsAndBoundingBox) {
     EXPECT_NE(info.find("frames:        26 at 12.5 fps"), std::string::npos) << info;
     EXPECT_NE(info.find("duration:      2.000 s"), std::string::npos) << info;
     EXPECT_NE(info.find("joints:        21"), std::string::npos) << info;
-    // Display frame: x -> -x, /640. x in TEMOS spans 0..20 -> display -0.031..0; y 0..784 -> 0..1.225;
-    // z 0..125 -> 0..0.195.
-    EXPECT_NE(info.find("x -0.031 .. +0.000  y +0.000 .. +1.225  z +0.000 .. +0.195 m"), std::string::npos) << info;
-    EXPECT_NE(info.find("stature:       1.56 m"), std::string::npos) << info;
+    // Display frame: x -> -x, 1.8 mm per unit. x in TEMOS spans 0..20 -> display -0.036..0;
+    // y 0..784 -> 0..1.411; z 0..125 -> 0..0.225.
+    EXPECT_NE(info.find("x -0.036 .. +0.000  y +0.000 .. +1.411  z +0.000 .. +0.225 m"), std::string::npos) << info;
     EXPECT_NE(info.find("foot skating:  0.000"), std::string::npos) << info;
     // Every value column starts at the same offset (aligned keys).
     size_t pos = info.find('\n') + 1, column = std::string::npos;
@@ -80,10 +79,10 @@ TEST(MotionInfo, RealBandaiWalk) {
     const std::string dir = test::bandai_data_dir(1);
     TV_REQUIRE_DATA(dir, "Bandai Namco dataset 1");
     const Motion m = load_motion_file(dir + "/dataset-1_walk_normal_001.bvh");
-    const double stature = estimate_stature_m(m);
-    std::printf("Bandai walk_normal_001: stature %.3f m at display scale\n%s", stature, format_motion_info(m).c_str());
-    EXPECT_GT(stature, 1.4);
-    EXPECT_LT(stature, 1.9);
+    const double height = exported_height_m(m);
+    std::printf("Bandai walk_normal_001: height %.3f m as exported\n%s", height, format_motion_info(m).c_str());
+    EXPECT_GT(height, 1.6);  // an adult
+    EXPECT_LT(height, 1.8);
     EXPECT_NE(format_motion_info(m).find("source frames: 195 at 30 fps = 6.500 s"), std::string::npos);
 }
 

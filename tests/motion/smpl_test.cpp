@@ -34,9 +34,9 @@ TEST(Smpl, MapsTheCorrespondenceScalesAndMirrors) {
     for (int j = 0; j < kNumJoints; ++j) {
         if (j == kLMrot || j == kRMrot) continue;
         const glm::vec3 s = body[kSmplhForMmm[j]];
-        EXPECT_FLOAT_EQ(m.at(0, j).x, -s.x * 640.0f) << j;
-        EXPECT_FLOAT_EQ(m.at(0, j).y, s.y * 640.0f) << j;
-        EXPECT_FLOAT_EQ(m.at(0, j).z, s.z * 640.0f) << j;
+        EXPECT_FLOAT_EQ(m.at(0, j).x, -s.x * kSmplToMmmScale) << j;
+        EXPECT_FLOAT_EQ(m.at(0, j).y, s.y * kSmplToMmmScale) << j;
+        EXPECT_FLOAT_EQ(m.at(0, j).z, s.z * kSmplToMmmScale) << j;
     }
     // In the TEMOS frame the right side is at +X and the body faces +Z (toes ahead of ankles).
     EXPECT_GT(m.at(0, kRS).x, m.at(0, kLS).x);
@@ -75,15 +75,15 @@ TEST(Smpl, NpyShapesAnd73JointHeels) {
     EXPECT_TRUE(is_smpl_joint_array(a));
     const Motion m = smpl_npy_to_motion(a, 20.0f, "h.npy");
     EXPECT_EQ(m.frames(), 2);
-    EXPECT_NEAR(m.at(1, kRoot).z - m.at(0, kRoot).z, 64.0f, 1e-3);
+    EXPECT_NEAR(m.at(1, kRoot).z - m.at(0, kRoot).z, 0.1f * kSmplToMmmScale, 1e-3);
     // 73 joints: the true heels at 59 and 62 are used.
     std::vector<glm::vec3> j73(73, glm::vec3(0.0f));
     for (int j = 0; j < 22; ++j) j73[j] = smpl_standing()[j];
     j73[59] = glm::vec3(0.09f, 0.01f, -0.09f);
     j73[62] = glm::vec3(-0.09f, 0.01f, -0.09f);
     const Motion h = smpl_joints_to_motion(j73, 73, 30.0f);
-    EXPECT_FLOAT_EQ(h.at(0, kLMrot).x, -0.09f * 640.0f);
-    EXPECT_FLOAT_EQ(h.at(0, kRMrot).z, -0.09f * 640.0f);
+    EXPECT_FLOAT_EQ(h.at(0, kLMrot).x, -0.09f * kSmplToMmmScale);
+    EXPECT_FLOAT_EQ(h.at(0, kRMrot).z, -0.09f * kSmplToMmmScale);
     // Bad shapes and values.
     NpyArray bad = a;
     bad.shape = {4, 26, 3};  // same number of values, unsupported joint count

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "motion/error.h"
+#include "motion/display_transform.h"
 #include "renderer/camera.h"
 #include "renderer/scene.h"
 #include "renderer/synthetic_motion.h"
@@ -200,7 +201,7 @@ TEST(Scene, DisplayTransformAppliedOnce) {
     // TEMOS frame: right hip at +X; display: mirrored to -X, in metres.
     EXPECT_GT(walk.at(0, kRH).x, walk.at(0, kLH).x);
     EXPECT_LT(m.at(0, kRH).x, m.at(0, kLH).x);
-    EXPECT_NEAR(m.at(0, kRoot).y, walk.at(0, kRoot).y / 640.0f, 1e-6f);
+    EXPECT_NEAR(m.at(0, kRoot).y, walk.at(0, kRoot).y * kDisplayScale, 1e-6f);
     EXPECT_NEAR(m.floor_y, m.bounds.min.y, 1e-6f);
     EXPECT_EQ(m.feet.size(), static_cast<size_t>(walk.frames()));
 }

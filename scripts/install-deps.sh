@@ -12,7 +12,9 @@ packages=(
   libtorch-dev libgloo-dev libopenblas0-openmp
   python3-torch python3-glad
   xvfb xauth xz-utils
+  blender
 )
+# blender: the real-client tests import the exports into it (tests/app/clients_blender_test.cpp).
 # Node.js (for the Khronos glTF validator) ships with the machine image; Debian's nodejs
 # is installed only where no node is on PATH, since it conflicts with the image's npm.
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)

@@ -3,8 +3,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-# The Khronos glTF validator for the export tests, pinned by the committed package-lock.json.
+# The Khronos glTF validator for the export tests and three.js for the client tests, each pinned by
+# its committed package-lock.json.
 (cd tests/gltf_validator && npm ci --no-audit --no-fund)
+(cd tests/clients && npm ci --no-audit --no-fund)
 bash scripts/build.sh
 eval "$(bash scripts/prepare-data.sh 1)"
 export TEMOS_VIZ_DATA TEMOS_VIZ_UNPACKED

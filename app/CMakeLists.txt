@@ -35,3 +35,9 @@ if(TEMOS_VIZ_BUILD_GUI)
   target_compile_definitions(temos-viz PRIVATE TEMOS_VIZ_HAVE_GUI=1)
   target_link_libraries(temos-viz PRIVATE tv_imgui_backends tv_glad)
 endif()
+
+# cmake --install: the binary in bin/ and the default model in share/temos-viz/, where
+# model/default_model.cpp looks for it (<exe dir>/../share/temos-viz/default-model).
+install(TARGETS temos-viz RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/default-model DESTINATION share/temos-viz)
+install(FILES ${PROJECT_SOURCE_DIR}/assets/MODEL_CARD.md DESTINATION share/temos-viz)

@@ -172,7 +172,8 @@ Motion sources (any number, combined in order):
   --interpolate A B       latent interpolation; A and B are texts or motion files
 
 Generation:
-  --model DIR             model bundle (default: the embedded default model)
+  --model DIR             model bundle (default: the default model; where it is looked for and
+                          which one was found: the last line of this help)
   --samples N             samples per text, 1..1000 (default 1)
   --seed S                sampling seed (default 0; seed 0 = the release's first sample)
   --fact F                sigma multiplier (default 1)

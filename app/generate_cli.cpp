@@ -47,15 +47,7 @@ void note_tokens(const Temos& model, const std::string& text) {
 }  // namespace
 
 std::vector<Motion> generate_motions(const CliParams& params) {
-    std::string dir = params.model_dir;
-    if (dir.empty()) {
-        dir = default_model_dir();
-        if (dir.empty())
-            throw InputError(
-                "--model: no default model is bundled with this build (none found under assets/default-model "
-                "or $TEMOS_VIZ_DEFAULT_MODEL); give --model DIR (a bundle converted with "
-                "tools/convert_temos_checkpoint.py or trained with `temos-viz train`)");
-    }
+    const std::string dir = params.model_dir.empty() ? default_model_dir_or_throw() : params.model_dir;
     if (params.samples < 1 || params.samples > kTemosMaxSamples)
         throw InputError("--samples: must be 1.." + std::to_string(kTemosMaxSamples) + ", got " +
                          std::to_string(params.samples));

@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "model/default_model.h"
 #include "motion/error.h"
 
 namespace {
@@ -17,6 +18,7 @@ int dispatch(const std::vector<std::string>& args) {
     const tv::CliParams params = tv::parse_cli(args);
     if (params.help) {
         std::fputs(tv::cli_usage(), stdout);
+        std::fputs(("\n" + tv::default_model_help_line()).c_str(), stdout);
         return 0;
     }
     if (params.bench_render) return tv::run_bench_render(params);

@@ -6,3 +6,7 @@ add_library(tv_model STATIC ${MODEL_SOURCES})
 target_include_directories(tv_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tv_model PUBLIC tv_motion PRIVATE ${TORCH_LIBRARIES})
 target_compile_options(tv_model PRIVATE -Wall -Wextra)
+# The last place default_model.cpp looks for assets/default-model: the tree this build was configured
+# from, so a build folder anywhere (cmake -B /elsewhere) finds the model.
+set_property(SOURCE default_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             TEMOS_VIZ_CONFIGURED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

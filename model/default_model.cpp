@@ -31,32 +31,52 @@ std::string source_tree_root() {
             if (p == p.parent_path()) break;
         }
     }
+    if (is_root(TEMOS_VIZ_CONFIGURED_SOURCE_DIR)) return TEMOS_VIZ_CONFIGURED_SOURCE_DIR;
     return "";
+}
+
+std::vector<std::string> default_model_candidates() {
+    std::vector<std::string> out;
+    if (const char* env = std::getenv("TEMOS_VIZ_DEFAULT_MODEL"); env && *env) out.push_back(env);
+    if (const std::string exe = executable_dir(); !exe.empty()) {
+        out.push_back((fs::path(exe) / "assets" / "default-model").string());
+        out.push_back((fs::path(exe).parent_path() / "share" / "temos-viz" / "default-model").string());
+    }
+    if (const std::string root = source_tree_root(); !root.empty())
+        out.push_back((fs::path(root) / "assets" / "default-model").string());
+    return out;
 }
 
 std::string default_model_dir() {
     std::error_code ec;
-    const auto ok = [&](const fs::path& p) { return fs::is_regular_file(p / "config.json", ec); };
-    if (const char* env = std::getenv("TEMOS_VIZ_DEFAULT_MODEL"); env && *env && ok(env)) return env;
-    const std::string exe = executable_dir();
-    if (!exe.empty()) {
-        if (ok(fs::path(exe) / "assets" / "default-model")) return (fs::path(exe) / "assets" / "default-model").string();
-        const fs::path share = fs::path(exe).parent_path() / "share" / "temos-viz" / "default-model";
-        if (ok(share)) return share.string();
-    }
-    const std::string root = source_tree_root();
-    if (!root.empty() && ok(fs::path(root) / "assets" / "default-model"))
-        return (fs::path(root) / "assets" / "default-model").string();
+    for (const std::string& dir : default_model_candidates())
+        if (fs::is_regular_file(fs::path(dir) / "config.json", ec)) return dir;
     return "";
 }
+
+namespace {
+
+std::string joined_candidates() {
+    std::string out;
+    for (const std::string& dir : default_model_candidates()) out += (out.empty() ? "" : ", ") + dir;
+    return out.empty() ? "nowhere: the executable's folder is unknown" : out;
+}
+
+}  // namespace
 
 std::string default_model_dir_or_throw() {
     const std::string dir = default_model_dir();
     if (dir.empty())
-        throw InputError(
-            "--model: no model given and the default model was not found (looked at $TEMOS_VIZ_DEFAULT_MODEL, "
-            "assets/default-model next to the executable and in the source tree); pass --model DIR");
+        throw InputError("--model: no model given and no default model found (looked at " + joined_candidates() +
+                         "); pass --model DIR (a bundle converted with tools/convert_temos_checkpoint.py or trained "
+                         "with `temos-viz train`)");
     return dir;
+}
+
+std::string default_model_help_line() {
+    const std::string dir = default_model_dir();
+    return "default model: " + (dir.empty() ? std::string("not found") : dir) + "\n  (looked for at " +
+           joined_candidates() + ", in that order; $TEMOS_VIZ_DEFAULT_MODEL first when set)\n";
 }
 
 }  // namespace tv

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace tv {
 
@@ -13,15 +14,23 @@ namespace tv {
 std::string executable_dir();
 
 // The source tree the executable was built from: the nearest ancestor of the executable's directory
-// (or of the current directory) that holds assets/MODEL_CARD.md or model/default_model.h. "" if none.
+// (or of the current directory) that holds assets/MODEL_CARD.md or model/default_model.h, else the
+// tree CMake configured this build from while it still holds them (a build folder anywhere). "" if
+// none.
 std::string source_tree_root();
 
-// The default bundle directory. Search order: $TEMOS_VIZ_DEFAULT_MODEL; <exe dir>/assets/default-model;
-// <exe dir>/../share/temos-viz/default-model; <source tree>/assets/default-model. A candidate counts
-// when it contains config.json. Returns "" when none is found.
+// Where the default bundle is looked for, in order: $TEMOS_VIZ_DEFAULT_MODEL (when set);
+// <exe dir>/assets/default-model; <exe dir>/../share/temos-viz/default-model (what `cmake --install`
+// lays out); <source tree>/assets/default-model.
+std::vector<std::string> default_model_candidates();
+
+// The first candidate that holds config.json, or "" when none does.
 std::string default_model_dir();
 
-// default_model_dir(), or InputError explaining where it looked and that --model DIR is needed.
+// default_model_dir(), or an InputError listing where it looked and saying that --model DIR is needed.
 std::string default_model_dir_or_throw();
+
+// The end of --help: "default model: DIR" (or "not found") and where it was looked for.
+std::string default_model_help_line();
 
 }  // namespace tv

@@ -9,9 +9,10 @@
 //
 // The scale: MMM data are normalised to the performer's size (a "1000-unit" body; the reference
 // model's head segment, kMmmHeadLength, ends 130 units above BUN). Nothing records that size, so
-// temos-viz shows and exports every body at one adult scale, 1.8 mm per unit: standing clips of
-// the data measure 930-955 units from the floor to the top of the head, 1.67-1.72 m. (The
-// official renderer's 1/640 m made them 1.5 m tall, the head ball at chin height.) The metrics
+// temos-viz shows and exports every body at one adult scale, 1.8 mm per unit: imported clips and
+// generated motions measure 940-960 units from the floor to the top of the head in the rest pose,
+// 1.69-1.73 m (tests/app/cli_info_test.cpp). (The official renderer's 1/640 m made them 1.5 m
+// tall, the head ball at chin height.) The metrics
 // keep the paper's metres, units / 1000 (motion/metrics.h).
 #pragma once
 

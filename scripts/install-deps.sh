@@ -1,23 +1,25 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package temos-viz needs to build, test and run.
+# Installs the Debian 12 packages temos-viz needs: to build and run it (scripts/run.sh), or with
+# --tests also what the test suite needs (scripts/test.sh).
 # Idempotent: packages already present are skipped by apt; safe to run twice.
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
-  libgtest-dev googletest
   libglm-dev nlohmann-json3-dev libstb-dev libtinygltf-dev
   libglfw3-dev libimgui-dev
   libosmesa6-dev libgl1-mesa-dri libegl-dev libgl-dev
   libtorch-dev libgloo-dev libopenblas0-openmp
-  python3-torch python3-glad
-  xvfb xauth xz-utils
-  blender
+  python3-glad
 )
-# blender: the real-client tests import the exports into it (tests/app/clients_blender_test.cpp).
-# Node.js (for the Khronos glTF validator) ships with the machine image; Debian's nodejs
-# is installed only where no node is on PATH, since it conflicts with the image's npm.
-command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
+if [ "${1:-}" = "--tests" ]; then
+  # GoogleTest; python3-torch for the PyTorch parity tests and the converter; Xvfb for the window
+  # test; xz for the data archives; blender for the real-client tests (clients_blender_test.cpp).
+  packages+=(libgtest-dev googletest python3-torch xvfb xauth xz-utils blender)
+  # Node.js (the Khronos glTF validator, three.js) ships with the machine image; Debian's nodejs
+  # is installed only where no node is on PATH, since it conflicts with the image's npm.
+  command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

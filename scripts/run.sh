@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-TEMOS_VIZ_TARGETS=temos-viz bash scripts/build.sh  # the program only; scripts/test.sh builds the tests
+TEMOS_VIZ_TARGETS=temos-viz bash scripts/build.sh -DTEMOS_VIZ_BUILD_TESTS=OFF  # the program only; scripts/test.sh builds the tests
 if [ $# -gt 0 ]; then exec build/bin/temos-viz "$@"; fi
 if [ -n "${DISPLAY:-}" ]; then exec build/bin/temos-viz; fi
 mkdir -p out

@@ -10,6 +10,7 @@
 #include "motion/foot_cleanup.h"
 #include "motion/import.h"
 #include "motion/motion_info.h"
+#include "motion/output_transaction.h"
 
 namespace tv {
 namespace {
@@ -54,8 +55,11 @@ int run_headless(const CliParams& params) {
     const std::vector<Motion> motions = gather_motions(params);
     if (params.info)
         for (const Motion& m : motions) std::fputs(format_motion_info(m).c_str(), stdout);
+    // Every file of the request lands together, or none does (output_transaction.h).
+    OutputTransaction outputs;
     if (!params.export_path.empty()) export_motions(motions, params);
     if (wants_render(params)) render_motions(motions, params);
+    outputs.commit();
     return 0;
 }
 

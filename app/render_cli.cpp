@@ -4,7 +4,7 @@
 //
 // Every user mistake is caught before rendering (check_render_request: paths, camera, layout,
 // sizes; render_motions: frame/time range) and no partial image is ever left behind: PNGs go
-// through tv::write_file_atomically, the video through a temporary file renamed at the end.
+// through tv::write_file_atomically, the video through a temporary of the command's output transaction.
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,6 +24,7 @@
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/npy.h"
+#include "motion/output_transaction.h"
 #include "renderer/headless_renderer.h"
 #include "renderer/scene.h"
 #include "renderer/synthetic_motion.h"
@@ -118,9 +119,9 @@ std::string shell_quote(const std::string& text) {
 
 void write_video(HeadlessRenderer& renderer, Scene& scene, const Camera& camera, const CliParams& params,
                  const SceneMotion& ref, int supersample) {
-    // ffmpeg writes a temporary file next to the target, renamed only after it exited cleanly.
-    const std::filesystem::path target(params.video_path);
-    const std::string temp = (target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + target.extension().string())).string();
+    // ffmpeg writes a temporary of the command's output transaction: renamed with the other outputs,
+    // removed on failure.
+    const std::string temp = output_temporary_for(params.video_path);
     char command[4096];
     // yuv420p needs even sizes: pad by one pixel when odd.
     std::snprintf(command, sizeof(command),
@@ -136,14 +137,7 @@ void write_video(HeadlessRenderer& renderer, Scene& scene, const Camera& camera,
         ok = std::fwrite(image.rgb.data(), 1, image.rgb.size(), pipe) == image.rgb.size();
     }
     const int status = ::pclose(pipe);
-    if (!ok || status != 0) {
-        std::remove(temp.c_str());
-        throw std::runtime_error("--video: ffmpeg failed (exit status " + std::to_string(status) + ")");
-    }
-    if (std::rename(temp.c_str(), params.video_path.c_str()) != 0) {
-        std::remove(temp.c_str());
-        throw std::runtime_error("--video: could not rename the temporary video to " + params.video_path);
-    }
+    if (!ok || status != 0) throw std::runtime_error("--video: ffmpeg failed (exit status " + std::to_string(status) + ")");
 }
 
 }  // namespace
@@ -225,7 +219,7 @@ void render_motions(const std::vector<Motion>& motions, const CliParams& params)
         log_verbose(params, "wrote " + params.render_path + " (frame " + std::to_string(ref.frame_at(scene.time)) + ")");
     }
     if (!params.frames_dir.empty()) {
-        std::filesystem::create_directories(params.frames_dir);
+        create_output_directories(params.frames_dir);
         for (int f = 0; f < ref.frames(); ++f) {
             scene.time = f / static_cast<double>(ref.fps);
             write_png(frame_file(params.frames_dir, f), renderer.render(scene, camera, params.width, params.height, supersample));

@@ -13,6 +13,7 @@
 #include "motion/error.h"
 #include "motion/export_frame.h"
 #include "motion/file_io.h"
+#include "motion/output_transaction.h"
 
 namespace tv {
 namespace {
@@ -147,7 +148,9 @@ BvhExportReport export_bvh(const std::string& path, const std::vector<Motion>& m
         report.per_motion.push_back(compare_positions(m.joints, forward_kinematics(rest, solved)));
         report.rest.push_back(rest);
     }
+    OutputTransaction all;  // name_0.bvh, name_1.bvh, ...: all of them or none
     for (size_t i = 0; i < paths.size(); ++i) write_file_atomically(paths[i], texts[i]);
+    all.commit();
     report.files = paths;
     return report;
 }

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "motion/error.h"
+#include "motion/output_transaction.h"
 
 namespace tv {
 
@@ -69,24 +70,7 @@ void check_output_is_not_input(const std::string& output, const std::vector<std:
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {
     check_output_path(path);
-    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw_input_error(path, 0, std::string("cannot create: ") + std::strerror(errno));
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.flush();
-        if (!out) {
-            out.close();
-            std::remove(tmp.c_str());
-            throw_input_error(path, 0, "write failed (disk full?)");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        std::remove(tmp.c_str());
-        throw_input_error(path, 0, "cannot rename temporary file into place: " + ec.message());
-    }
+    write_output_file(path, bytes);
 }
 
 std::string file_extension(const std::string& path) {

@@ -2,7 +2,8 @@
 //
 // Every output of the project goes through write_file_atomically, so a failed or interrupted
 // export never leaves a half-written file: data goes to a temporary file in the same directory,
-// which is renamed over the target only once it is complete.
+// which is renamed over the target only once it is complete (or, inside an OutputTransaction,
+// once every output of the command is complete: output_transaction.h).
 #pragma once
 
 #include <functional>
@@ -19,8 +20,9 @@ constexpr unsigned long long kMaxInputBytes = 4ULL << 30;
 // regular file (a FIFO would block, a device never end) or larger than kMaxInputBytes.
 std::string read_file(const std::string& path);
 
-// Writes `bytes` to `path` via a temporary file + rename. Throws InputError (naming the path) when
-// the directory does not exist, the path is a directory, or it is not writable.
+// Writes `bytes` to `path` via a temporary file + rename (output_transaction.h). Throws InputError
+// (naming the path) when the directory does not exist, the path is a directory, or it is not
+// writable, or the write fails (a full disk).
 void write_file_atomically(const std::string& path, const std::string& bytes);
 
 // Checks up front that `path` could be written (parent directory exists and is writable, path is

@@ -17,6 +17,7 @@
 #include "motion/error.h"
 #include "motion/export_frame.h"
 #include "motion/file_io.h"
+#include "motion/output_transaction.h"
 
 namespace tv {
 namespace {
@@ -447,9 +448,12 @@ GltfExportReport export_gltf(const std::string& path, const std::vector<Motion>&
         const std::string bin_path = gltf_bin_path(path);
         std::string bin;
         const std::string json = serialise_gltf_json(model, percent_encode(std::filesystem::path(bin_path).filename().string()), &bin);
-        // The .bin first: a .gltf only ever appears next to a complete buffer.
+        // Both or neither: a .gltf never lands beside an old or missing buffer. The .bin is renamed
+        // first, so a .gltf only ever appears next to a complete buffer.
+        OutputTransaction both;
         write_file_atomically(bin_path, bin);
         write_file_atomically(path, json);
+        both.commit();
         report.files = {path, bin_path};
     }
     return report;

@@ -187,7 +187,10 @@ TrainingData load_training_data(const TrainOptions& o, const Logger& log) {
     const MotionDataset& ds = d.ds;
     d.train_clips = o.only_clips.empty() ? ds.split_indices(Split::kTrain) : named_clips(ds, o.only_clips);
     d.val_clips = o.only_clips.empty() ? ds.split_indices(Split::kVal) : d.train_clips;
-    d.velocity_inv_std = velocity_inverse_std(ds, d.train_clips);
+    // The scale of frame-to-frame differences is the data's (its train split's, like the feature
+    // statistics), also when training on a few clips: their own spread would make the jitter of a
+    // limb that hardly moves in them the largest term of the velocity loss.
+    d.velocity_inv_std = velocity_inverse_std(ds, ds.split_indices(Split::kTrain));
     d.cycle_starts.resize(ds.clips.size());
     d.cycle_starts_mirrored.resize(ds.clips.size());
     if (o.phase_align) {

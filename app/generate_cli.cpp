@@ -14,6 +14,7 @@
 #include "model/default_model.h"
 #include "model/temos.h"
 #include "motion/error.h"
+#include "motion/format.h"
 #include "motion/import.h"
 
 namespace tv {
@@ -41,7 +42,8 @@ void note_tokens(const Temos& model, const std::string& text) {
     if (tokens.unknown_words.empty()) return;
     std::string list;
     for (const auto& w : tokens.unknown_words) list += (list.empty() ? "" : ", ") + w;
-    std::fprintf(stderr, "note: the model does not know these words of \"%s\": %s\n", text.c_str(), list.c_str());
+    std::fprintf(stderr, "note: the model does not know these words of \"%s\": %s\n", printable(text).c_str(),
+                 printable(list).c_str());
 }
 
 }  // namespace
@@ -54,6 +56,11 @@ std::vector<Motion> generate_motions(const CliParams& params) {
     const int frames = params.duration.value < 0 ? duration_frames(kTemosDefaultSeconds, false, "--duration")
                                                  : duration_frames(params.duration.value, params.duration.in_frames,
                                                                    "--duration");
+    if (static_cast<long long>(params.samples) * frames > kTemosMaxSampleFrames)
+        throw InputError("--samples " + std::to_string(params.samples) + " x --duration " + std::to_string(frames) +
+                         "f: " + std::to_string(static_cast<long long>(params.samples) * frames) +
+                         " frames to decode at once, more than the " + std::to_string(kTemosMaxSampleFrames) +
+                         " one request may (about 1 GB); ask for fewer samples or a shorter duration");
     if (frames < kTemosTrainedMinFrames || frames > kTemosTrainedMaxFrames)
         std::fprintf(stderr, "note: %d frames (%.1f s) is outside the 10..500 frames the official model was trained on\n",
                      frames, frames / kTemosFps);

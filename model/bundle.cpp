@@ -300,8 +300,9 @@ void check_tensors(const SafeTensors& weights, const std::vector<TensorSpec>& ex
         const bool convertible = options.allow_float_conversion && dtype_is_float(t->dtype) &&
                                  dtype_is_float(spec.dtype);
         if (t->dtype != spec.dtype && !convertible)
-            problems.push_back("tensor '" + spec.name + "' has dtype " + dtype_name(t->dtype) +
-                               ", expected " + dtype_name(spec.dtype));
+            problems.push_back("tensor '" + spec.name + "' has dtype " + dtype_name(t->dtype) + ", expected " +
+                               (options.allow_float_conversion ? std::string("a float type (F16, BF16, F32 or F64)")
+                                                               : dtype_name(spec.dtype)));
     }
     for (const TensorInfo& t : weights.tensors()) {
         if (known.count(t.name)) continue;

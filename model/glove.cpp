@@ -11,6 +11,7 @@
 #include "model/default_model.h"
 #include "model/safetensors.h"
 #include "motion/error.h"
+#include "motion/format.h"
 #include "motion/file_io.h"
 
 namespace fs = std::filesystem;
@@ -159,7 +160,7 @@ GloveEncoding GloveTable::encode(const std::string& text) const {
 
 GloveEncoding GloveTable::encode_or_throw(const std::string& text) const {
     GloveEncoding enc = encode(text);
-    if (enc.ids.empty()) throw InputError("text '" + text + "': no word of it is in the GloVe vocabulary");
+    if (enc.ids.empty()) throw InputError("text '" + printable(text) + "': no word of it is in the GloVe vocabulary");
     return enc;
 }
 
@@ -261,11 +262,17 @@ GloveTable GloveTable::load(const std::string& vocab_path, const std::string& ve
         std::istringstream in(read_file(vocab_path));
         std::string line;
         int n = 0;
+        std::unordered_map<std::string, int> first_line;
         while (std::getline(in, line)) {
             ++n;
+            if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF, e.g. edited on Windows
             if (line.empty()) throw_input_error(vocab_path, n, "empty word");
+            const auto [it, fresh] = first_line.emplace(line, n);
+            if (!fresh)
+                throw_input_error(vocab_path, n, "word '" + line + "' again (first on line " + std::to_string(it->second) + ")");
             words.push_back(line);
         }
+        if (words.empty()) throw_input_error(vocab_path, 0, "no words (an empty vocabulary)");
     }
     const SafeTensors st = SafeTensors::load(vectors_path);
     const TensorInfo& t = st.at("vectors");

@@ -36,6 +36,21 @@ void set_glove_table(TextBackboneImpl& backbone, const GloveTable& table) {
     glove->set_table(glove_table_tensor(table));
 }
 
+namespace {
+
+// The bundle's word table, checked against config.json's text_encoder.glove.vocab_size.
+GloveTable load_bundle_table(const ModelBundle& bundle) {
+    const std::string vocab = bundle.file_for_role(kGloveVocabRole);
+    GloveTable table = GloveTable::load(vocab, bundle.file_for_role(kGloveVectorsRole));
+    const int expected = bundle.config.text_encoder.glove.vocab_size;
+    if (table.size() != expected)
+        throw InputError(bundle.file("config.json") + ": text_encoder.glove.vocab_size is " + std::to_string(expected) +
+                         ", but " + vocab + " has " + std::to_string(table.size()) + " words");
+    return table;
+}
+
+}  // namespace
+
 void register_glove_backbone() {
     static std::once_flag once;
     std::call_once(once, [] {
@@ -44,8 +59,7 @@ void register_glove_backbone() {
             return std::make_shared<GloveBackboneImpl>(arch.text_width);
         };
         hooks.make_tokenizer = [](const ModelBundle& bundle) -> std::function<TextTokens(const std::string&)> {
-            auto table = std::make_shared<GloveTable>(
-                GloveTable::load(bundle.file_for_role(kGloveVocabRole), bundle.file_for_role(kGloveVectorsRole)));
+            auto table = std::make_shared<GloveTable>(load_bundle_table(bundle));
             return [table](const std::string& text) {
                 const GloveEncoding enc = table->encode_or_throw(text);
                 TextTokens t;
@@ -56,8 +70,7 @@ void register_glove_backbone() {
             };
         };
         hooks.load_backbone_files = [](TextBackboneImpl& backbone, const ModelBundle& bundle) {
-            set_glove_table(backbone, GloveTable::load(bundle.file_for_role(kGloveVocabRole),
-                                                       bundle.file_for_role(kGloveVectorsRole)));
+            set_glove_table(backbone, load_bundle_table(bundle));
         };
         register_text_encoder_kind("glove", hooks);
     });

@@ -220,7 +220,16 @@ std::unique_ptr<Temos> Temos::load(const std::string& dir, const TemosParams& pa
     // initialiser in a static library only runs when its object file happens to be linked in.
     net::register_glove_backbone();
     auto hooks = net::text_encoder_kind(arch.text_kind);
-    impl->tokenizer = hooks.make_tokenizer(impl->bundle);
+    // The text encoder adds two distribution tokens to the words and has positional encodings for
+    // max_frames positions: a longer text is refused here instead of failing inside the network.
+    const int64_t limit = config.architecture.max_frames - 2;
+    impl->tokenizer = [tokenize = hooks.make_tokenizer(impl->bundle), limit](const std::string& text) {
+        TextTokens t = tokenize(text);
+        if (static_cast<int64_t>(t.ids.size()) > limit)
+            throw InputError("text: " + std::to_string(t.ids.size()) + " tokens, more than the " + std::to_string(limit) +
+                             " the model's text encoder takes");
+        return t;
+    };
 
     torch::NoGradGuard no_grad;
     impl->net = net::TemosNet(arch);

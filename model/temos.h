@@ -38,6 +38,9 @@ namespace tv {
 
 constexpr int kTemosMaxFrames = 5000;   // positional-encoding table length
 constexpr int kTemosMaxSamples = 1000;
+// Samples x frames decoded in one request: the decoder holds them at once, about 2 KB each (1,000
+// samples of 5,000 frames needed 10 GB), so this caps one request near 1 GB.
+constexpr long long kTemosMaxSampleFrames = 500000;
 // The official model was trained on motions of 10..500 frames (0.8..40 s); longer or shorter
 // durations run but leave the training distribution.
 constexpr int kTemosTrainedMinFrames = 10;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <string_view>
+#include <unordered_map>
 
 #include <glm/mat3x3.hpp>
 
@@ -74,12 +75,15 @@ bool parse_channel(std::string_view s, BvhChannel& channel) {
     return false;
 }
 
-// Splits text into lines (without their terminators).
+// Splits text into lines (without their terminators): LF, CRLF, or CR alone (old Mac files); a
+// UTF-8 byte order mark before the first line is skipped.
 std::vector<std::string_view> split_lines(std::string_view text) {
     std::vector<std::string_view> lines;
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+    const char terminator = text.find('\n') == std::string_view::npos && text.find('\r') != std::string_view::npos ? '\r' : '\n';
     size_t start = 0;
     while (start <= text.size()) {
-        size_t end = text.find('\n', start);
+        size_t end = text.find(terminator, start);
         if (end == std::string_view::npos) {
             if (start < text.size()) lines.push_back(text.substr(start));
             break;
@@ -244,6 +248,12 @@ private:
     void open_joint(const std::string& name, std::vector<int>& stack, int line, bool end_site) {
         if (static_cast<int>(motion_.joints.size()) >= kMaxJoints)
             fail(line, "more than " + std::to_string(kMaxJoints) + " joints");
+        if (!end_site) {
+            const auto [it, fresh] = first_line_of_name_.emplace(name, line);
+            if (!fresh)
+                fail(line, "joint name '" + name + "' again (first on line " + std::to_string(it->second) +
+                               "): joints are found by name, so each must be unique");
+        }
         BvhJoint joint;
         joint.name = name;
         joint.parent = stack.empty() ? -1 : stack.back();
@@ -257,6 +267,7 @@ private:
     const std::string& source_;
     const std::vector<std::string_view>& lines_;
     BvhMotion& motion_;
+    std::unordered_map<std::string, int> first_line_of_name_;  // joint (not End Site) names
     int motion_line_ = 0;
 };
 

@@ -1,7 +1,8 @@
 // format.h: printf-style formatting into a std::string.
 //
 // Used where text is laid out in columns or with fixed precision: `--info` (motion/motion_info.cpp)
-// and the window's labels (app/gui/gui_app.cpp). Lines longer than 511 bytes are cut.
+// and the window's labels (app/gui/gui_app.cpp). Lines longer than 511 bytes are cut. Also the
+// escaping of user text that is echoed in messages.
 #pragma once
 
 #include <string>
@@ -9,5 +10,9 @@
 namespace tv {
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+
+// `text` safe to echo to a terminal: control characters (bytes below 0x20 and 0x7f, e.g. an escape
+// sequence or a carriage return hidden in a prompt) become \xNN; UTF-8 passes unchanged.
+std::string printable(const std::string& text);
 
 }  // namespace tv

@@ -14,6 +14,8 @@
 namespace tv {
 namespace {
 
+constexpr float kMaxCoordinate = 1e7f;  // MMM units (mm of the normalised body): 10 km
+
 // The only child of each non-leaf, non-branch joint (-1 otherwise).
 int single_child(int joint) {
     switch (joint) {
@@ -152,6 +154,11 @@ void validate_motion_for_export(const Motion& motion, const std::string& what) {
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
                 throw InputError(what + ": frame " + std::to_string(t) + ", joint " + joint_code(j) +
                                  ": position is not a finite number (NaN or infinity)");
+            // Beyond 10 km: a corrupt value, which would also make every real bone look zero-length.
+            if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinate)
+                throw InputError(what + ": frame " + std::to_string(t) + ", joint " + joint_code(j) + ": position (" +
+                                 std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) +
+                                 ") is beyond 1e7 units (10 km) of the origin: not a body");
             if (j > 0) size = std::max(size, glm::length(p - motion.at(t, joint_parent(j))));
         }
         for (int j = 1; j < kNumJoints; ++j) {

@@ -240,6 +240,7 @@ struct GuiApp::Impl {
     // Model (UI-thread view; the model object itself lives on the worker).
     std::shared_ptr<std::unique_ptr<Temos>> worker_model = std::make_shared<std::unique_ptr<Temos>>();
     bool model_ready = false;
+    std::string model_load_error;  // why the last model load failed ("" while none failed)
     std::string model_dir, model_kind, model_summary;
     double model_load_seconds = 0;
     bool model_is_glove = false;
@@ -444,6 +445,7 @@ struct GuiApp::Impl {
     // closure that changes UI state. Model state is reached only through `holder`, on the worker.
 
     void request_model_load(const std::string& dir) {
+        model_load_error.clear();
         auto holder = worker_model;
         submit("model", "loading model", [holder, dir](const JobContext& ctx) {
             ctx.set_progress(-1, "reading " + dir);
@@ -804,7 +806,10 @@ struct GuiApp::Impl {
         for (Completion& c : worker.take_completed()) {
             if (!c.error.empty()) {
                 if (c.lane == "interp") requested_alpha = -1;
-                if (c.lane == "model") model_ready = false;
+                if (c.lane == "model") {
+                    model_ready = false;
+                    model_load_error = c.error;  // the header shows it until the next load
+                }
                 set_error(c.label + ": " + c.error);
                 if (scripted) script_failed = true;
                 continue;
@@ -1021,6 +1026,9 @@ struct GuiApp::Impl {
             if (ImGui::IsItemHovered())
                 ImGui::SetTooltip("%s\n%s%s", model_dir.c_str(), model_summary.c_str(),
                                   show_timings() ? format("\nloaded in %.2f s", model_load_seconds).c_str() : "");
+        } else if (!model_load_error.empty()) {
+            ImGui::TextColored(kErrorColour, "Model not loaded");
+            if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", model_load_error.c_str());
         } else if (worker.status().lane == "model" || worker.latest("model") != 0) {
             ImGui::TextColored(kWarnColour, "Loading the model...");
         } else {
@@ -1310,6 +1318,7 @@ struct GuiApp::Impl {
         const ImU32 ink = IM_COL32(40, 42, 48, 255);
         if (samples.empty()) {
             const char* hint = model_ready                  ? "Type a sentence on the left and press Enter"
+                               : !model_load_error.empty() ? "The model could not be loaded (see the message below): File > Load model..."
                                : worker.latest("model") != 0 && worker.status().lane == "model" ? "Loading the model..."
                                                                   : "No model loaded: File > Load model... (or drop a BVH/NPY file here)";
             const ImVec2 ts = ImGui::CalcTextSize(hint);

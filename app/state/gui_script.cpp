@@ -79,8 +79,12 @@ std::vector<GuiScriptCommand> parse_gui_script(const std::string& text, const st
                 std::istringstream a(c.arg);
                 std::string w, h, extra;
                 a >> w >> h >> extra;
-                if (!is_number(w) || !is_number(h) || !extra.empty() || std::atof(w.c_str()) < 64 || std::atof(h.c_str()) < 64)
-                    throw_input_error(path, line, "'size' needs two numbers W H of at least 64, got '" + c.arg + "'");
+                // Whole pixels only: "64.5" or "1e3" must not reach the window as a truncated 0.
+                const auto pixels = [](const std::string& v) {
+                    return !v.empty() && v.size() <= 5 && v.find_first_not_of("0123456789") == std::string::npos ? std::atoi(v.c_str()) : -1;
+                };
+                if (!extra.empty() || pixels(w) < 64 || pixels(h) < 64 || pixels(w) > 16384 || pixels(h) > 16384)
+                    throw_input_error(path, line, "'size' needs two whole numbers W H of 64..16384 pixels, got '" + c.arg + "'");
                 break;
             }
         }

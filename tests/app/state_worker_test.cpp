@@ -164,7 +164,10 @@ TEST(GuiScript, BadLinesNameFileAndLine) {
     EXPECT_EQ(message("samples three"), "s.txt:1: 'samples' needs a number, got 'three'");
     EXPECT_EQ(message("generate now"), "s.txt:1: 'generate' takes no argument");
     EXPECT_EQ(message("prompt"), "s.txt:1: 'prompt' needs an argument");
-    EXPECT_EQ(message("size 10 10"), "s.txt:1: 'size' needs two numbers W H of at least 64, got '10 10'");
+    EXPECT_EQ(message("size 10 10"), "s.txt:1: 'size' needs two whole numbers W H of 64..16384 pixels, got '10 10'");
+    // Not whole pixels: these once reached the window as a height of 0, which X answers by abort().
+    EXPECT_EQ(message("size 64.5 720"), "s.txt:1: 'size' needs two whole numbers W H of 64..16384 pixels, got '64.5 720'");
+    EXPECT_EQ(message("size 1280 1e3"), "s.txt:1: 'size' needs two whole numbers W H of 64..16384 pixels, got '1280 1e3'");
     EXPECT_EQ(message("camera sideways"), "s.txt:1: 'camera' takes front|side|top|auto|follow");
     EXPECT_EQ(message("dialog print"), "s.txt:1: 'dialog' takes import|export|snapshot|model");
     EXPECT_EQ(message("import"), "s.txt:1: 'import' needs an argument");

@@ -243,7 +243,7 @@ TEST(Bvh, MissingFileIsInputError) {
 TEST(Bvh, DeepNestingDoesNotOverflow) {
     std::string text = "HIERARCHY\nROOT J\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
     const int depth = 50000;
-    for (int i = 0; i < depth; ++i) text += "JOINT J\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+    for (int i = 0; i < depth; ++i) text += "JOINT J" + std::to_string(i) + "\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
     for (int i = 0; i <= depth; ++i) text += "}\n";
     text += "MOTION\nFrames: 1\nFrame Time: 1\n";
     for (int i = 0; i <= depth; ++i) text += "0 ";

@@ -34,7 +34,7 @@
 // architecture expects (names, shapes, dtypes; finiteness is checked by SafeTensors::load).
 //
 // Basic usage:
-//   tv::ModelBundle b = tv::load_bundle("assets/model");
+//   tv::ModelBundle b = tv::load_bundle("temos-kit");  // a converted official (DistilBERT) bundle
 //   tv::check_tensors(b.weights, expected_specs_from_architecture(b.config));   // model/ provides
 //   auto tok = tv::WordPieceTokenizer::from_vocab_file(b.file("vocab.txt"));
 #pragma once
@@ -50,7 +50,7 @@ namespace tv {
 // Bundles written by this version. Readers accept versions <= this and refuse newer ones.
 constexpr int kBundleFormatVersion = 1;
 
-// Sizes of the TEMOS transformer VAE (temos.md section 3; the defaults are kit-mmm-xyz's).
+// Sizes of the TEMOS transformer VAE (the defaults are the release's kit-mmm-xyz config).
 struct ArchitectureConfig {
     int latent_dim = 256;
     int ff_size = 1024;
@@ -93,7 +93,7 @@ struct TextEncoderConfig {
     std::vector<std::pair<std::string, std::string>> files;
 };
 
-// How the motion features are defined (temos.md section 2).
+// How the motion features are defined (see motion/features.h).
 struct FeatureConfig {
     std::string kind = "rifke";                       // the only kind so far
     std::string heading_mode = "official_knees_elbows"; // or "hips_shoulders" (the corrected one)

@@ -5,7 +5,7 @@
 // itself is model/temos_net_torch.h; this header hides it (pimpl) so that no other layer compiles
 // LibTorch headers.
 //
-// What happens for one prompt (temos.md sec. 3):
+// What happens for one prompt (as the TEMOS release samples):
 //   text --tokenizer--> ids --text encoder (ONCE)--> (mu, sigma)
 //        --z_i = mu + fact * sigma * eps_i--> N latents (eps [N, 256] drawn on the CPU after
 //          manual_seed(seed): seed 0's first row is the release's first sample; mean mode: z = mu)
@@ -22,7 +22,7 @@
 // the wrong width, a broken bundle) throws tv::InputError naming the field; anything else is a bug.
 //
 // Basic usage:
-//   auto model = tv::Temos::load("assets/model");
+//   auto model = tv::Temos::load("assets/default-model");
 //   tv::GenerateOptions opt;  opt.samples = 3;  opt.frames = tv::duration_frames(4.8, false);
 //   std::vector<tv::Motion> motions = model->generate("a person walks forward", opt);
 #pragma once

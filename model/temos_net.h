@@ -3,7 +3,8 @@
 // Used by model/temos.cpp (loading a bundle), the bundle check (model/bundle.h: every tensor a
 // bundle must hold, with its shape), training (issue 5: architecture sizes are options) and tests
 // (parameter counts). The LibTorch modules themselves live in model/temos_net_torch.h, which only
-// model/ and training code include. Sizes and names follow ../shared/reference/temos.md sec. 3-4.
+// model/ and training code include. Sizes and names follow the TEMOS release's
+// kit-mmm-xyz config and checkpoint (Petrovich et al., ECCV 2022).
 #pragma once
 
 #include <cstdint>
@@ -19,7 +20,7 @@ struct TemosArch {
     int64_t latent_dim = 256;
     int64_t ff_size = 1024;
     int64_t num_layers = 6;
-    // 4, not the 6 the release's config asks for: its key is misspelt and ignored (temos.md sec. 3).
+    // 4, not the 6 the release's config asks for: its key is misspelt and ignored, so 4 were trained.
     int64_t num_heads = 4;
     double dropout = 0.1;
     double layer_norm_eps = 1e-5;
@@ -46,7 +47,8 @@ TemosArch temos_arch_from_config(const BundleConfig& config);
 // (other kinds list their own backbone tensors).
 std::vector<TensorSpec> temos_expected_tensors(const TemosArch& arch, bool include_text_backbone = true);
 
-// Parameter counts, for checks against temos.md sec. 3 (computed from the tensor list).
+// Parameter counts, checked against the official checkpoint's (tests/model/decoder_test.cpp;
+// computed from the tensor list).
 struct TemosParamCounts {
     int64_t encoder_layer = 0;
     int64_t decoder_layer = 0;
@@ -58,7 +60,8 @@ struct TemosParamCounts {
 };
 TemosParamCounts temos_param_counts(const TemosArch& arch);
 
-// The interleaved sinusoidal positional encoding value pe[p, c] for width d (temos.md sec. 3).
+// The interleaved sinusoidal positional encoding value pe[p, c] for width d (the release's `pe`
+// buffer).
 float temos_positional_encoding(int64_t position, int64_t channel, int64_t d_model);
 
 }  // namespace tv

@@ -1,8 +1,8 @@
 // temos_net_torch.h: the TEMOS network as LibTorch modules (torch-internal header).
 //
 // Included only by model/*.cpp and the training code (issue 5); app/ and the other layers use the
-// torch-free model/temos.h. Every parameter carries the official checkpoint's name (temos.md
-// sec. 4), so `TemosNet::named_parameters()` yields exactly "textencoder.text_model....",
+// torch-free model/temos.h. Every parameter carries the official checkpoint's name (its
+// state_dict key), so `TemosNet::named_parameters()` yields exactly "textencoder.text_model....",
 // "motiondecoder.seqTransDecoder.layers.N.multihead_attn.in_proj_weight", ... and a bundle
 // loads by name. The layers are written here (not torch::nn::Transformer*) to control the
 // activation (exact-erf GELU), post-norm, the key-padding masks and the fast inference paths.

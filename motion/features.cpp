@@ -1,4 +1,4 @@
-// features.cpp: the rifke features of temos.md sec. 2, computed in double, stored as float32.
+// features.cpp: the TEMOS release's rifke features (features.h), in double, stored as float32.
 #include "motion/features.h"
 
 #include <algorithm>

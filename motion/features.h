@@ -3,7 +3,7 @@
 // Used by the model (its input/output space, with the official kit-mmm-xyz statistics), training
 // (targets, left/right mirroring for augmentation), the metrics (forward + explicit inverse) and
 // the importers/exporters (first-frame canonicalisation). Everything follows
-// shared/reference/temos.md, section 2, including the release's quirks, which are named here:
+// the TEMOS release's rifke code (Petrovich et al., ECCV 2022), including its quirks, named here:
 //   - HeadingMode::kOfficialKneesElbows: the heading is computed from (RK-LK)+(RE-LE), because the
 //     release indexes the root-less 20-joint array with 21-joint indices. The official statistics,
 //     checkpoint and metrics depend on it, so it is the default.

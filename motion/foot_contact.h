@@ -18,7 +18,7 @@
 // Namco walks, 0.81 with the feet really dragged (trajectory stretched x1.3). This rule gives
 // 0.043 and 0.225: clean captures barely skate, and dragged feet score five times higher.
 //
-// Floor: the soft-min floor of the features (tv::soft_min_floor, temos.md sec. 2 step 1), one value
+// Floor: the soft-min floor of the features (tv::soft_min_floor, motion/features.h), one value
 // per sequence derived from the lowest heel/toe point; height = y - floor.
 #pragma once
 

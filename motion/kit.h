@@ -1,4 +1,4 @@
-// kit.h: the KIT Motion-Language files as the TEMOS release reads them (temos.md sec. 7).
+// kit.h: the KIT Motion-Language files as the TEMOS release's loader reads them.
 //
 // Used by the motion importer (`--motion 00001_fke.csv`), training (the dataset loader) and eval.
 //   {id}_fke.csv          header line, then one row per 100 Hz frame: an index column followed by

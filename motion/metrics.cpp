@@ -1,4 +1,4 @@
-// metrics.cpp: APE / AVE as the TEMOS release computes them (temos.md sec. 6).
+// metrics.cpp: APE / AVE as the TEMOS release computes them (protocol in metrics.h).
 #include "motion/metrics.h"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// metrics.h: the TEMOS evaluation metrics APE and AVE (temos.md sec. 6), best/worst/average over
+// metrics.h: the TEMOS evaluation metrics APE and AVE (the paper's protocol), best/worst/average over
 // several samples per text, and a sample-diversity measure.
 //
 // Used by `temos-viz eval`, the training loop's validation and the GUI's comparison panel.

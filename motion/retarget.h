@@ -8,7 +8,7 @@
 // mapping is a JSON file (see parse_joint_mapping_json).
 //
 // What the retargeter produces, so that imported motions and the official model's motions are
-// directly comparable (temos.md sec. 1):
+// directly comparable (the TEMOS frame of motion/motion.h):
 // - axes: BVH files are right-handed and Y up; the TEMOS frame is their mirror image, x -> -x
 //   (a body facing +Z then has its right side at +X, as in the KIT data);
 // - scale: ONE uniform factor per clip that gives the body the MMM reference leg length:

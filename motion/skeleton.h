@@ -1,8 +1,8 @@
 // skeleton.h: the MMM 21-joint skeleton of KIT Motion-Language, the one TEMOS works on.
 //
 // Used by every layer: the features and metrics (motion/), the renderer's bones and colours,
-// the glTF/BVH exporters' joint names. Indices, parents and chains follow the TEMOS reference
-// (shared/reference/temos.md, section 1).
+// the glTF/BVH exporters' joint names. Indices, parents and chains follow the TEMOS release
+// (Petrovich et al., ECCV 2022) and the KIT MMM model.
 #pragma once
 
 #include <array>

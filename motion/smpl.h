@@ -1,4 +1,4 @@
-// smpl.h: SMPL / SMPL-H joint positions mapped onto the MMM 21 joints (temos.md sec. 1).
+// smpl.h: SMPL / SMPL-H joint positions mapped onto the MMM 21 joints (the TEMOS release's table).
 //
 // Used by the motion importer for HumanML3D-style joint arrays ([T,22,3] SMPL body joints or
 // [T,52,3] SMPL-H body + hands, metres, Y up, right-handed, body facing +Z) and the 73-joint SMPL-H

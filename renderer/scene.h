@@ -2,7 +2,7 @@
 // presentation (tint, label, visibility), the current time, the layout and the display toggles.
 //
 // Built by the headless CLI (app/render_cli.cpp) and the GUI (app/gui/) alike; pure C++ without GL,
-// so layout and framing are tested without pixels (tests/renderer/scene_test.cpp).
+// so layout and framing are tested without pixels (tests/renderer/camera_test.cpp).
 //
 // A Motion is in the TEMOS frame (mirror image, MMM millimetre units). prepare_scene_motion applies
 // the display transform (motion/display_transform.h) ONCE, here; everything downstream (layout,

@@ -197,7 +197,7 @@ def load_torch_file(path, what):
 # ---- checks -----------------------------------------------------------------------------------
 
 def sinusoid(rows, d):
-    """The interleaved positional table of temos.md sec. 3: [rows, 1, d]."""
+    """The interleaved positional table of the release's `pe` buffers: [rows, 1, d]."""
     pe = torch.zeros(rows, d)
     position = torch.arange(0, rows, dtype=torch.float).unsqueeze(1)
     div = torch.exp(torch.arange(0, d, 2).float() * (-math.log(10000.0) / d))

@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """temos_reference.py: an independent PyTorch reference of the TEMOS kit-mmm-xyz network.
 
-Written from ../shared/reference/temos.md (sections 2-4) with torch.nn building blocks
-(nn.TransformerEncoderLayer / nn.TransformerDecoderLayer with activation="gelu", norm_first=False,
-seq-first; DistilBERT as embeddings + 6 post-norm blocks of nn.Linear / nn.LayerNorm), so that the
-C++ implementation (model/temos_net_torch.cpp) can be checked against it with random weights.
+Written from the TEMOS release's (Petrovich et al., ECCV 2022) features, network and checkpoint
+names with torch.nn building blocks (nn.TransformerEncoderLayer / nn.TransformerDecoderLayer with
+activation="gelu", norm_first=False, seq-first; DistilBERT as embeddings + 6 post-norm blocks of
+nn.Linear / nn.LayerNorm), so that the C++ implementation (model/temos_net_torch.cpp) can be
+checked against it with random weights.
 Needs only Debian's python3-torch (run it with /usr/bin/python3).
 
 Modes:
@@ -480,7 +481,7 @@ def make_reference(args):
 # ---- bench: the same work as temos-viz --bench, in PyTorch eager ----------------------------------
 
 def rifke_inverse(feats, mean, std):
-    """Normalised features [T, 64] -> joints [T, 21, 3] (temos.md sec. 2, inverse)."""
+    """Normalised features [T, 64] -> joints [T, 21, 3] (the release's rifke inverse)."""
     f = feats * std + mean
     T = f.shape[0]
     root_y = f[:, 0]

@@ -291,12 +291,13 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     if (o.samples < 1 || o.samples > 100) throw InputError("--samples: expected 1..100");
     if (!o.markdown.empty()) check_output_path(o.markdown);
     const auto t0 = std::chrono::steady_clock::now();
-    DatasetBuildOptions build;
-    const MotionDataset ds = load_or_build_dataset(o.data, o.cache, build, log);
+    // The model first: a broken bundle must fail before minutes of importing and a cache written.
     TemosParams params = temos_default_params();
     params.threads = o.threads;
     auto model = Temos::load(o.model, params);
     log("model: " + model->summary());
+    DatasetBuildOptions build;
+    const MotionDataset ds = load_or_build_dataset(o.data, o.cache, build, log);
 
     std::vector<int> clips = ds.split_indices(o.split);
     if (o.limit > 0 && static_cast<int>(clips.size()) > o.limit) clips.resize(o.limit);

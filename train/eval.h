@@ -3,7 +3,7 @@
 // Used by `temos-viz eval` (app/train_cli.cpp), the model card (assets/MODEL_CARD.md holds the table
 // this prints for the committed model) and the training smoke test.
 //
-// Protocol (shared/reference/temos.md sec. 6, with Bandai clips in place of KIT):
+// Protocol (the TEMOS paper's APE/AVE evaluation, with Bandai clips in place of KIT):
 //   - each clip of the split gets ONE test sentence (a random training phrasing of its content and
 //     style, fixed by the seed) and ONE held-out phrasing (train/sentences.h, never seen in training);
 //   - generation uses the ground-truth duration (12.5 fps); APE/AVE compare at 12.5 fps, the rate of

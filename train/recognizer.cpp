@@ -52,7 +52,7 @@ std::pair<torch::Tensor, torch::Tensor> pack(const std::vector<const Features*>&
             va[b][t] = true;
             for (int d = 0; d < kNumFeatures; ++d) {
                 float v = (f.at(t, d) - stats.mean[d]) / (stats.std[d] + 1e-12f);
-                // dtheta's unwrapped +-2pi spikes (temos.md sec. 2) are meaningless for recognition.
+                // dtheta's unwrapped +-2pi spikes (motion/features.h) are meaningless for recognition.
                 if (d == kFeatDTheta) v = std::max(-5.0f, std::min(5.0f, v));
                 xa[b][t][d] = v;
             }

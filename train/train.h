@@ -3,7 +3,7 @@
 // Used by `temos-viz train` (app/train_cli.cpp), the CI smoke test (tests/train/smoke_test.cpp)
 // and bench_train. The implementation (train/train.cpp) is one LibTorch translation unit.
 //
-// Recipe (shared/reference/temos.md sec. 5): per batch both paths are decoded with the ground-truth
+// Recipe (the TEMOS paper's and release's): per batch both paths are decoded with the ground-truth
 // lengths, text -> z_text -> motion and motion -> z_motion -> motion (reparameterised samples);
 // loss = SmoothL1(text path) + SmoothL1(motion path) (mean over the padded [B, T, 64] tensor of
 // normalised features) + 1e-5 * (KL(q_t||q_m) + KL(q_m||q_t) + KL(q_t||N) + KL(q_m||N)) (each the

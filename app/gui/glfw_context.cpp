@@ -2,6 +2,8 @@
 // with a context; GLFW_INCLUDE_NONE keeps the system GL/gl.h out, the loader is glad's.
 #include "app/gui/glfw_context.h"
 
+#include <algorithm>
+
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
@@ -65,7 +67,11 @@ void GlfwContext::wait_events(double timeout_seconds) {
     else glfwWaitEventsTimeout(timeout_seconds);
 }
 
-void GlfwContext::set_size(int width, int height) { glfwSetWindowSize(window_, width, height); }
+void GlfwContext::set_size(int width, int height) {
+    // A size of 0 is an X protocol error, which Xlib answers by exiting the process under the
+    // worker thread's feet: never ask for one.
+    glfwSetWindowSize(window_, std::max(64, width), std::max(64, height));
+}
 void GlfwContext::framebuffer_size(int* width, int* height) const { glfwGetFramebufferSize(window_, width, height); }
 void GlfwContext::window_size(int* width, int* height) const { glfwGetWindowSize(window_, width, height); }
 void GlfwContext::set_title(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }

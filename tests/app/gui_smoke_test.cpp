@@ -12,10 +12,10 @@
 //
 // Goldens: tests/app/gui_goldens/smoke_<model>_<fingerprint>.png, with the GL renderer string that
 // made them in the matching .renderer.txt. The fingerprint (of config.json and the weights)
-// ties a golden to one set of weights: a retrained default model has no golden until someone looks
-// at its screenshot and runs with UPDATE_GOLDENS=1; until then the pixel comparison is skipped with
-// a message (everything else is still checked). On a mismatch the actual, expected and diff images
-// are written next to the test output.
+// ties a golden to one set of weights: a retrained default model needs a new golden, made by looking
+// at its screenshot and running with UPDATE_GOLDENS=1. A missing golden fails, as a missing renderer
+// golden does (a skip would let a new model land with its window never compared). On a mismatch the
+// actual, expected and diff images are written next to the test output.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -252,9 +252,11 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
         write_file_atomically(golden_renderer, renderer + "\n");
         GTEST_SKIP() << "golden rewritten: " << golden;
     }
-    if (!fs::exists(golden))
-        GTEST_SKIP() << "everything but the pixels checked; NO GOLDEN for this model: " << golden
-                     << " (look at " << shot << ", then run with UPDATE_GOLDENS=1 to make it the golden)";
+    if (!fs::exists(golden)) {
+        write_png(dir + "/actual.png", actual);
+        FAIL() << "everything but the pixels checked; NO GOLDEN for this model: " << golden << " (look at " << dir
+               << "/actual.png, then run with UPDATE_GOLDENS=1 to make it the golden)";
+    }
     std::string expected_renderer = read_file(golden_renderer);
     while (!expected_renderer.empty() && std::isspace(static_cast<unsigned char>(expected_renderer.back()))) expected_renderer.pop_back();
     if (expected_renderer != renderer)

@@ -73,7 +73,7 @@ print("SUMS", " ".join(repr(float(sd[n].double().sum())) for n in sys.argv[5:]))
     EXPECT_EQ(b.weights.tensors().size(), tv::temos_expected_tensors(arch).size());
     std::int64_t params = 0;
     for (const tv::TensorInfo& t : b.weights.tensors()) params += t.numel();
-    EXPECT_EQ(params, 16028736 + 66362880); // temos.md sec. 3: trainable + DistilBERT
+    EXPECT_EQ(params, 16028736 + 66362880); // the release's kit-mmm-xyz: trainable + DistilBERT
     // The statistics are the files' (the release's own when the fixtures are there).
     ASSERT_NE(out.find("STATS "), std::string::npos) << out;
     std::istringstream stats(out.substr(out.find("STATS ") + 6));

@@ -1,6 +1,6 @@
 // decoder_test.cpp: the TEMOS network modules and the inference API, without Python.
 //
-// Checks the architecture facts of temos.md sec. 3 (parameter counts, names = checkpoint names,
+// Checks the architecture facts of the TEMOS release (parameter counts, names = checkpoint names,
 // positional encoding values), the single-memory-token property of the decoder's cross-attention,
 // that the fast inference paths equal the general (training) paths, key-padding invariance,
 // train/eval behaviour, and the API's input validation on a tiny bundle written here.
@@ -73,7 +73,7 @@ TEST(TemosNet, ParameterCountsMatchTheReference) {
         ASSERT_NE(it, module.end()) << "module lacks " << s.name;
         EXPECT_EQ(it->second, s.shape) << s.name;
     }
-    // A few names straight from temos.md sec. 4.
+    // A few names straight from the official checkpoint's state_dict.
     for (const char* name : {"textencoder.text_model.embeddings.word_embeddings.weight",
                              "textencoder.text_model.transformer.layer.5.ffn.lin2.bias",
                              "textencoder.text_model.transformer.layer.0.attention.q_lin.weight",

@@ -1,4 +1,4 @@
-// Known-value and round-trip tests of the rifke features (temos.md sec. 2).
+// Known-value and round-trip tests of the TEMOS release's rifke features (motion/features.h).
 #include "motion/features.h"
 
 #include <cmath>
@@ -283,7 +283,7 @@ TEST(Features, OfficialStatsEqualTheReleaseFilesBitForBit) {
 }
 
 TEST(Features, OfficialStatsMatchThePrintedReference) {
-    // The 6-significant-digit values of temos.md: a few spot checks that do not need the data.
+    // The release's kit-mmm-xyz statistics to 6 significant digits: spot checks without the data.
     const FeatureStats& st = official_kit_stats();
     EXPECT_NEAR(st.mean[0], 542.998, 1e-3);
     EXPECT_NEAR(st.mean[63], 19.5416, 1e-4);

@@ -1,4 +1,4 @@
-// Known-value tests of APE/AVE (temos.md sec. 6), multi-sample selection and diversity.
+// Known-value tests of APE/AVE (motion/metrics.h), multi-sample selection and diversity.
 #include "motion/metrics.h"
 
 #include <cmath>

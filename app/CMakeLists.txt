@@ -1,11 +1,12 @@
 # The temos-viz executable: the CLI front ends (app/*.cpp) and, when enabled, the window (app/gui/).
 
 # The app state (app/state/): timeline, samples, history, interpolation cache, worker, settings, the
-# GUI script parser. Plain C++ with no GL and no ImGui, so the unit tests link it without a window.
+# GUI script parser. Plain C++ with no GL and no ImGui, so the unit tests link it without a window;
+# from the model layer it uses only torch-free headers (the latent interpolation).
 file(GLOB APP_STATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/state/*.cpp)
 add_library(tv_app_state STATIC ${APP_STATE_SOURCES})
 target_include_directories(tv_app_state PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tv_app_state PUBLIC tv_motion nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(tv_app_state PUBLIC tv_motion tv_model nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(tv_app_state PRIVATE -Wall -Wextra)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

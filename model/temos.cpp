@@ -45,41 +45,6 @@ std::vector<double> interpolation_alphas(int steps) {
     return alphas;
 }
 
-std::vector<std::vector<float>> interpolate_latents(const std::vector<float>& a, const std::vector<float>& b,
-                                                    const std::vector<double>& alphas, bool spherical) {
-    if (a.size() != b.size() || a.empty())
-        throw InputError("interpolation: latents of different sizes (" + std::to_string(a.size()) + " and " +
-                         std::to_string(b.size()) + ")");
-    double na = 0, nb = 0, dot = 0;
-    for (size_t i = 0; i < a.size(); ++i) {
-        na += double(a[i]) * a[i];
-        nb += double(b[i]) * b[i];
-        dot += double(a[i]) * b[i];
-    }
-    na = std::sqrt(na);
-    nb = std::sqrt(nb);
-    const double cos_omega = (na > 0 && nb > 0) ? std::clamp(dot / (na * nb), -1.0, 1.0) : 1.0;
-    const double omega = std::acos(cos_omega);
-    // slerp of the directions, with the norm interpolated linearly (latents are not unit vectors);
-    // degenerate (parallel, antiparallel or zero) cases fall back to lerp.
-    const bool use_slerp = spherical && na > 0 && nb > 0 && std::sin(omega) > 1e-6;
-    std::vector<std::vector<float>> out;
-    out.reserve(alphas.size());
-    for (double t : alphas) {
-        std::vector<float> z(a.size());
-        if (use_slerp) {
-            const double s = std::sin(omega);
-            const double wa = std::sin((1 - t) * omega) / s / na, wb = std::sin(t * omega) / s / nb;
-            const double norm = (1 - t) * na + t * nb;
-            for (size_t i = 0; i < a.size(); ++i) z[i] = static_cast<float>(norm * (wa * a[i] + wb * b[i]));
-        } else {
-            for (size_t i = 0; i < a.size(); ++i) z[i] = static_cast<float>((1 - t) * a[i] + t * b[i]);
-        }
-        out.push_back(std::move(z));
-    }
-    return out;
-}
-
 struct Temos::Impl {
     ModelBundle bundle;
     TemosArch arch;

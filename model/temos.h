@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "model/bundle.h"
+#include "model/latent_interpolation.h"
 #include "motion/motion.h"
 
 namespace tv {
@@ -47,6 +48,7 @@ constexpr int kTemosTrainedMinFrames = 10;
 constexpr int kTemosTrainedMaxFrames = 500;
 // Default duration of the CLI and GUI: 5 s (a typical KIT-ML motion; 63 frames).
 constexpr double kTemosDefaultSeconds = 5.0;
+constexpr int kTemosDefaultFrames = 63;  // duration_frames(kTemosDefaultSeconds, false)
 
 struct TemosParams {
     int threads = 1;                 // torch intra-op threads; 0: leave torch's setting alone
@@ -93,7 +95,7 @@ struct SampleOptions {
 };
 
 struct GenerateOptions : SampleOptions {
-    int frames = 63;        // 1..5000 (use duration_frames())
+    int frames = kTemosDefaultFrames;  // 1..5000 (use duration_frames())
 };
 
 // One end of an interpolation: a prompt, or a motion (encoded with the motion encoder).
@@ -113,13 +115,9 @@ struct InterpolationOptions {
     bool use_mean = false;
     long long seed = 0;
     double fact = 1.0;
-    int frames = 63;
+    int frames = kTemosDefaultFrames;
 };
 
-// Linear or spherical interpolation of two latents at the given alphas (slerp falls back to lerp
-// when the vectors are (anti)parallel). Throws InputError for mismatched sizes.
-std::vector<std::vector<float>> interpolate_latents(const std::vector<float>& a, const std::vector<float>& b,
-                                                    const std::vector<double>& alphas, bool spherical);
 // alpha_k = k / (steps - 1), k = 0..steps-1; InputError unless 2 <= steps <= 1000.
 std::vector<double> interpolation_alphas(int steps);
 

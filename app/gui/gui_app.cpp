@@ -45,6 +45,7 @@
 #include "app/state/gui_script.h"
 #include "app/state/interpolation_cache.h"
 #include "app/state/latent_math.h"
+#include "model/latent_interpolation.h"
 #include "app/state/request_worker.h"
 #include "app/state/sample_set.h"
 #include "app/state/settings.h"
@@ -1545,7 +1546,7 @@ struct GuiApp::Impl {
         if (ea && eb && ea->mu.size() == pca.mean.size() && eb->mu.size() == pca.mean.size()) {
             for (int i = 0; i <= 24; ++i) {
                 const float a = i / 24.0f;
-                const Latent z = interp_method == InterpMethod::kSpherical ? slerp_latent(ea->mu, eb->mu, a) : lerp_latent(ea->mu, eb->mu, a);
+                const Latent z = interpolate_latent(ea->mu, eb->mu, a, interp_method == InterpMethod::kSpherical);
                 float x, y;
                 project_pca2(pca, z, &x, &y);
                 path_xy.push_back({x, y});

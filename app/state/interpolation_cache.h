@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "app/state/latent_math.h"
+#include "model/temos.h"
 #include "motion/motion.h"
 
 namespace tv {
@@ -31,7 +32,7 @@ struct InterpChoice {
     InterpLatent latent = InterpLatent::kMean;
     float fact = 1.0f;
     long long seed = 0;  // eps of the shared-eps mode
-    int frames = 50;     // decoded length at 12.5 fps
+    int frames = kTemosDefaultFrames;  // decoded length at 12.5 fps, the CLI's default too
     bool operator<(const InterpChoice& o) const;
 };
 

@@ -1,6 +1,8 @@
 // latent_math.cpp: see latent_math.h.
 #include "app/state/latent_math.h"
 
+#include "model/latent_interpolation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -29,28 +31,6 @@ std::uint64_t splitmix64(std::uint64_t& state) {
 
 }  // namespace
 
-Latent lerp_latent(const Latent& a, const Latent& b, float alpha) {
-    check_same_size(a, b);
-    Latent out(a.size());
-    for (size_t i = 0; i < a.size(); ++i) out[i] = (1.0f - alpha) * a[i] + alpha * b[i];
-    return out;
-}
-
-Latent slerp_latent(const Latent& a, const Latent& b, float alpha) {
-    check_same_size(a, b);
-    const double na = std::sqrt(dot(a, a)), nb = std::sqrt(dot(b, b));
-    if (na < 1e-12 || nb < 1e-12) return lerp_latent(a, b, alpha);
-    const double c = std::clamp(dot(a, b) / (na * nb), -1.0, 1.0);
-    const double omega = std::acos(c);
-    const double s = std::sin(omega);
-    if (s < 1e-6) return lerp_latent(a, b, alpha);
-    const double wa = std::sin((1.0 - alpha) * omega) / s, wb = std::sin(alpha * omega) / s;
-    const double norm = (1.0 - alpha) * na + alpha * nb;
-    Latent out(a.size());
-    for (size_t i = 0; i < a.size(); ++i) out[i] = static_cast<float>(norm * (wa * a[i] / na + wb * b[i] / nb));
-    return out;
-}
-
 Latent sample_latent(const LatentDistribution& d, const Latent& eps, float fact) {
     Latent z = d.mu;
     if (eps.empty() || d.sigma.empty()) return z;
@@ -64,7 +44,7 @@ Latent interpolate_between(const LatentDistribution& a, const LatentDistribution
                            InterpLatent mode, const Latent& eps, float fact) {
     const Latent za = mode == InterpLatent::kMean ? a.mu : sample_latent(a, eps, fact);
     const Latent zb = mode == InterpLatent::kMean ? b.mu : sample_latent(b, eps, fact);
-    return method == InterpMethod::kSpherical ? slerp_latent(za, zb, alpha) : lerp_latent(za, zb, alpha);
+    return interpolate_latent(za, zb, alpha, method == InterpMethod::kSpherical);
 }
 
 Latent standard_normal(std::uint64_t seed, int dim) {

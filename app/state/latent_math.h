@@ -24,14 +24,10 @@ enum class InterpMethod { kLinear, kSpherical };
 // a diverse sample moves smoothly from A to B instead of jumping between unrelated draws.
 enum class InterpLatent { kMean, kSharedEps };
 
-// (1-alpha)*a + alpha*b.
-Latent lerp_latent(const Latent& a, const Latent& b, float alpha);
-// Spherical interpolation of the directions with the norms interpolated linearly; falls back to
-// lerp when the vectors are (anti)parallel or one is zero, where the great circle is undefined.
-Latent slerp_latent(const Latent& a, const Latent& b, float alpha);
 // mu + fact * sigma * eps (eps may be empty: then mu).
 Latent sample_latent(const LatentDistribution& d, const Latent& eps, float fact);
-// The latent between two endpoint distributions under the given choices.
+// The latent between two endpoint distributions under the given choices (the interpolation itself
+// is the model's, model/latent_interpolation.h, so the slider and `temos-viz --interpolate` agree).
 Latent interpolate_between(const LatentDistribution& a, const LatentDistribution& b, float alpha, InterpMethod method,
                            InterpLatent mode, const Latent& eps, float fact);
 

@@ -298,6 +298,8 @@ TEST(TemosApi, InterpolateLatents) {
     EXPECT_NEAR(std::atan2(sl[1][1], sl[1][0]), M_PI / 4, 1e-5);  // direction on the great circle
     EXPECT_THROW(tv::interpolate_latents(a, {1, 2, 3}, {0.5}, false), tv::InputError);
     EXPECT_EQ(tv::interpolation_alphas(5)[1], 0.25);
+    // One default duration everywhere (CLI, window, interpolation cache).
+    EXPECT_EQ(tv::kTemosDefaultFrames, tv::duration_frames(tv::kTemosDefaultSeconds, false));
     EXPECT_THROW(tv::interpolation_alphas(1), tv::InputError);
     EXPECT_THROW(tv::interpolation_alphas(1001), tv::InputError);
 }

@@ -34,7 +34,9 @@ if(TEMOS_VIZ_BUILD_GUI)
   file(GLOB APP_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
   target_sources(temos-viz PRIVATE ${APP_GUI_SOURCES})
   target_compile_definitions(temos-viz PRIVATE TEMOS_VIZ_HAVE_GUI=1)
-  target_link_libraries(temos-viz PRIVATE tv_imgui_backends tv_glad)
+  # Xlib for the window's X error handlers (app/gui/glfw_context.cpp).
+  find_package(X11 REQUIRED)
+  target_link_libraries(temos-viz PRIVATE tv_imgui_backends tv_glad X11::X11)
 endif()
 
 # cmake --install: the binary in bin/ and the default model in share/temos-viz/, where

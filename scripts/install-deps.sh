@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libglm-dev nlohmann-json3-dev libstb-dev libtinygltf-dev
-  libglfw3-dev libimgui-dev
+  libglfw3-dev libx11-dev libimgui-dev
   libosmesa6-dev libgl1-mesa-dri libegl-dev libgl-dev
   libtorch-dev libgloo-dev libopenblas0-openmp
   python3-glad

@@ -7,7 +7,12 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
+
+// Last: Xlib's macros (None, Bool, Status) must not reach other headers.
+#include <X11/Xlib.h>
 
 namespace tv {
 
@@ -21,12 +26,28 @@ std::string last_glfw_error() {
 
 int g_open_windows = 0;
 
+// Xlib's default handlers print and call exit(), whose static destructors then run while the
+// worker thread still uses the model: a segfault instead of a message. A protocol error (a bad
+// request) is reported and survived; a lost connection ends the process at once, exit 1.
+int report_x_error(Display*, XErrorEvent* e) {
+    std::fprintf(stderr, "temos-viz: X error %d (request %d.%d) ignored\n", e->error_code, e->request_code,
+                 e->minor_code);
+    return 0;
+}
+
+int exit_on_lost_x_connection(Display*) {
+    std::fputs("temos-viz: the connection to the X server was lost; exiting\n", stderr);
+    std::_Exit(1);
+}
+
 }  // namespace
 
 std::unique_ptr<GlfwContext> GlfwContext::open(const WindowOptions& options) {
     if (g_open_windows == 0 && !glfwInit())
         throw std::runtime_error("cannot open a window: " + last_glfw_error() +
                                  " (no display? use --headless, or run under xvfb-run)");
+    XSetErrorHandler(report_x_error);
+    XSetIOErrorHandler(exit_on_lost_x_connection);
     glfwDefaultWindowHints();
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);

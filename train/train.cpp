@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <csignal>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +42,36 @@ namespace F = torch::nn::functional;
 namespace tv {
 using namespace training;
 namespace {
+
+// Ctrl-C (SIGINT) or SIGTERM during training: stop after the current step as when the --max-minutes
+// budget runs out, so that the checkpoint and the bundle are written; a second signal ends the
+// process at once.
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void request_stop(int sig) {
+    if (g_stop_requested.exchange(true)) {
+        std::signal(sig, SIG_DFL);
+        std::raise(sig);
+    }
+}
+
+// Installs request_stop for the lifetime of a training loop, then puts the old handlers back.
+class StopOnSignal {
+public:
+    StopOnSignal() : old_int_(std::signal(SIGINT, request_stop)), old_term_(std::signal(SIGTERM, request_stop)) {
+        g_stop_requested = false;
+    }
+    ~StopOnSignal() {
+        std::signal(SIGINT, old_int_);
+        std::signal(SIGTERM, old_term_);
+    }
+    StopOnSignal(const StopOnSignal&) = delete;
+    StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+private:
+    void (*old_int_)(int);
+    void (*old_term_)(int);
+};
 
 using Clock = std::chrono::steady_clock;
 using Logger = std::function<void(const std::string&)>;
@@ -452,6 +484,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
         log(s.str());
     }
 
+    const StopOnSignal stop_on_signal;
     const bool tty = isatty(2);
     const double budget = o.max_minutes > 0 ? o.max_minutes * 60.0 : 1e300;
     std::mt19937_64 size_rng(0);  // any generator: the oversampled length does not depend on it
@@ -506,7 +539,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
                 step.add(l, 1.0);
             }
             // Gradients, the step's loss terms and rank 0's stop decision travel in one all-reduce.
-            const bool over_budget = comm.is_writer() && seconds_since(session_start) > budget;
+            const bool over_budget = comm.is_writer() && (seconds_since(session_start) > budget || g_stop_requested);
             auto scalars = torch::tensor({step.total, step.rec_text, step.rec_motion, step.kl, step.latent,
                                           step.velocity, over_budget ? 1.0 : 0.0}, torch::kFloat64);
             std::vector<torch::Tensor> reduced;
@@ -598,7 +631,9 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
         if (std::chrono::duration<double>(Clock::now() - last_ckpt).count() > 120) save_all(epoch);
     }
     if (last_done_epoch > start.epoch || !fs::is_regular_file(fs::path(o.out) / "config.json")) save_all(last_done_epoch);
-    if (result.stopped_by_time) log("stopped: the --max-minutes budget was reached");
+    if (result.stopped_by_time)
+        log(g_stop_requested ? "stopped: interrupted (checkpoint and bundle written; --resume continues)"
+                             : "stopped: the --max-minutes budget was reached");
     result.history = history;
     result.seconds = seconds_since(t_start);
     result.steps = steps;

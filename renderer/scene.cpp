@@ -185,8 +185,11 @@ float scene_preferred_azimuth(const Scene& scene) {
     const float facing_az = std::atan2(facing.x, facing.z) * kDeg;
     // Always a 3/4 view of the front: 35 degrees off it for motions in place, 60 degrees when the
     // bodies travel (more than 0.5 m RMS around their mean), so the path spreads over the image.
+    // A sequence still of a travelling body is seen from the side, where its poses line up across
+    // the image instead of behind one another.
     float spread = 0.0f;
     travel_direction(scene, spread);
+    if (spread > 0.5f && scene.options.sequence >= 2) return facing_az + 90.0f;
     return facing_az + (spread > 0.5f ? 60.0f : 35.0f);
 }
 
@@ -216,6 +219,17 @@ glm::vec3 sequence_pose_offset(const Scene& scene, int index, int k) {
     return left * (spacing * static_cast<float>(k));
 }
 
+namespace {
+
+// The points of one drawn pose the camera must keep in view: the 21 joints and the top of the head
+// ball, which reaches 0.234 m above the last joint (BUN).
+void add_pose_points(std::vector<glm::vec3>& out, const SceneMotion& m, int f, const glm::vec3& offset) {
+    for (int j = 0; j < kNumJoints; ++j) out.push_back(m.at(f, j) + offset);
+    out.push_back(display_head_centre(m.at(f, kBLN), m.at(f, kBUN)) + glm::vec3(0.0f, kDisplayHeadRadius, 0.0f) + offset);
+}
+
+}  // namespace
+
 CameraScene camera_scene(const Scene& scene) {
     CameraScene c;
     const std::vector<glm::vec3> offsets = layout_offsets(scene);
@@ -223,7 +237,7 @@ CameraScene camera_scene(const Scene& scene) {
         const SceneMotion& m = scene.motions[i];
         if (!m.visible || m.frames() == 0) continue;
         const int f = m.frame_at(scene.time);
-        for (int j = 0; j < kNumJoints; ++j) c.current_points.push_back(m.at(f, j) + offsets[i]);
+        add_pose_points(c.current_points, m, f, offsets[i]);
     }
     if (scene.options.sequence >= 2) {
         // A sequence still frames exactly the poses it shows.
@@ -233,7 +247,7 @@ CameraScene camera_scene(const Scene& scene) {
             const std::vector<int> frames = sequence_frames(m.frames(), scene.options.sequence);
             for (size_t k = 0; k < frames.size(); ++k) {
                 const glm::vec3 o = offsets[i] + sequence_pose_offset(scene, static_cast<int>(i), static_cast<int>(k));
-                for (int j = 0; j < kNumJoints; ++j) c.points.push_back(m.at(frames[k], j) + o);
+                add_pose_points(c.points, m, frames[k], o);
             }
         }
         for (const glm::vec3& p : c.points) c.bounds.add(p);
@@ -249,9 +263,8 @@ CameraScene camera_scene(const Scene& scene) {
     for (size_t i = 0; i < scene.motions.size(); ++i) {
         const SceneMotion& m = scene.motions[i];
         if (!m.visible || m.frames() == 0) continue;
-        for (int f = 0; f < m.frames(); f += step)
-            for (int j = 0; j < kNumJoints; ++j) c.points.push_back(m.at(f, j) + offsets[i]);
-        for (int j = 0; j < kNumJoints; ++j) c.points.push_back(m.at(m.frames() - 1, j) + offsets[i]);
+        for (int f = 0; f < m.frames(); f += step) add_pose_points(c.points, m, f, offsets[i]);
+        add_pose_points(c.points, m, m.frames() - 1, offsets[i]);
     }
     for (const glm::vec3& p : c.points) c.bounds.add(p);
     c.current_root = scene_current_root(scene);

@@ -50,12 +50,19 @@ inline std::vector<ClientMotion> client_motions(const std::string& dir) {
     return motions;
 }
 
-// Exports `m` as dir/NAME.EXT with extra export options; returns the path.
+// Exports `m` as dir/NAME.EXT with extra export options; returns the path. The exporter prints the
+// largest forward-kinematics error of what it wrote ("FK error ... max X cm": rigid bones cannot
+// follow a body whose bone lengths vary); `fk_max_m` receives it in metres, the bound a faithful
+// client must reproduce the joints within.
 inline std::string export_for_client(const std::string& dir, const ClientMotion& m, const std::string& file,
-                                     const std::string& options = "") {
+                                     double* fk_max_m, const std::string& options = "") {
     const std::string path = dir + "/" + file;
     std::string out;
     EXPECT_EQ(run_headless(m.source_args + " " + options + " --export " + path, &out), 0) << out;
+    std::smatch match;
+    *fk_max_m = 1.0;  // no figure printed: nothing to compare against, every check fails
+    if (std::regex_search(out, match, std::regex(R"(FK error[^\n]*max ([0-9.]+) cm)"))) *fk_max_m = std::stod(match[1]) / 100.0;
+    EXPECT_LT(*fk_max_m, 0.2) << out;
     return path;
 }
 
@@ -80,7 +87,8 @@ inline std::string npy_reference_args(const std::string& dir, const ClientMotion
 }
 
 // What every client must show of an export. `max_error_m`: the joints after the rigid fit, both at
-// the file's own key times and where the client plays them (so the frame rate is right too).
+// the file's own key times and where the client plays them (so the frame rate is right too); the
+// exporter's own FK error plus 1 mm is what a faithful client achieves.
 inline void expect_faithful(const nlohmann::json& r, const ClientMotion& m, double max_error_m) {
     if (r.is_null()) return;
     SCOPED_TRACE(m.name + " in " + r.value("client", std::string("?")) + ": " + r.value("file", std::string("?")));

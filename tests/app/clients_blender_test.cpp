@@ -29,9 +29,10 @@ protected:
 // right speed; the rest mesh is as tall as --info says.
 TEST_F(ClientsBlender, GlbWithDefaultSettings) {
     for (const test::ClientMotion& m : motions) {
-        const std::string glb = test::export_for_client(dir, m, m.name + ".glb");
+        double fk = 0;
+        const std::string glb = test::export_for_client(dir, m, m.name + ".glb", &fk);
         const nlohmann::json r = blender("--glb " + glb + test::npy_reference_args(dir, m));
-        test::expect_faithful(r, m, 0.025);
+        test::expect_faithful(r, m, fk + 1e-3);
         if (!r.is_null()) EXPECT_NEAR(r["height"]["rest_mesh_max_y_m"].get<double>(), m.info_height_m, 5e-3);
     }
 }
@@ -39,9 +40,10 @@ TEST_F(ClientsBlender, GlbWithDefaultSettings) {
 // The README's advice: --fps-out 25 and a 25-fps scene put every key on a whole frame.
 TEST_F(ClientsBlender, GlbAt25FpsInA25FpsScene) {
     for (const test::ClientMotion& m : motions) {
-        const std::string glb = test::export_for_client(dir, m, m.name + "_25.glb", "--fps-out 25");
+        double fk = 0;
+        const std::string glb = test::export_for_client(dir, m, m.name + "_25.glb", &fk, "--fps-out 25");
         const nlohmann::json r = blender("--glb " + glb + " --scene-fps 25" + test::npy_reference_args(dir, m));
-        test::expect_faithful(r, m, 0.025);
+        test::expect_faithful(r, m, fk + 1e-3);
         if (!r.is_null()) EXPECT_TRUE(r["keys_on_whole_frames"].get<bool>());
     }
 }
@@ -50,7 +52,8 @@ TEST_F(ClientsBlender, GlbAt25FpsInA25FpsScene) {
 // which shows that the remaining millimetres above are the exporter's rigid bones, not the import.
 TEST_F(ClientsBlender, ExactGlbToFloatPrecision) {
     for (const test::ClientMotion& m : motions) {
-        const std::string glb = test::export_for_client(dir, m, m.name + "_exact.glb", "--exact");
+        double fk = 0;
+        const std::string glb = test::export_for_client(dir, m, m.name + "_exact.glb", &fk, "--exact");
         test::expect_faithful(blender("--glb " + glb + test::npy_reference_args(dir, m)), m, 1e-4);
     }
 }
@@ -58,9 +61,10 @@ TEST_F(ClientsBlender, ExactGlbToFloatPrecision) {
 // BVH (centimetres, imported at scale 0.01) with "Update Scene FPS/Duration" ticked.
 TEST_F(ClientsBlender, BvhWithSceneRateFromTheFile) {
     for (const test::ClientMotion& m : motions) {
-        const std::string bvh = test::export_for_client(dir, m, m.name + ".bvh");
+        double fk = 0;
+        const std::string bvh = test::export_for_client(dir, m, m.name + ".bvh", &fk);
         test::expect_faithful(blender("--bvh " + bvh + " --bvh-update-scene" + test::npy_reference_args(dir, m)), m,
-                              0.025);
+                              fk + 1e-3);
     }
 }
 

@@ -29,16 +29,18 @@ protected:
 
 TEST_F(ClientsThree, GlbPlaysWithAnimationMixer) {
     for (const test::ClientMotion& m : motions) {
-        const std::string glb = test::export_for_client(dir, m, m.name + ".glb");
+        double fk = 0;
+        const std::string glb = test::export_for_client(dir, m, m.name + ".glb", &fk);
         const nlohmann::json r = three("--glb " + glb + test::npy_reference_args(dir, m));
-        test::expect_faithful(r, m, 0.025);
+        test::expect_faithful(r, m, fk + 1e-3);
         if (!r.is_null()) EXPECT_NEAR(r["height"]["rest_mesh_max_y_m"].get<double>(), m.info_height_m, 5e-3);
     }
 }
 
 TEST_F(ClientsThree, ExactGlbToFloatPrecision) {
     for (const test::ClientMotion& m : motions) {
-        const std::string glb = test::export_for_client(dir, m, m.name + "_exact.glb", "--exact");
+        double fk = 0;
+        const std::string glb = test::export_for_client(dir, m, m.name + "_exact.glb", &fk, "--exact");
         test::expect_faithful(three("--glb " + glb + test::npy_reference_args(dir, m)), m, 1e-4);
     }
 }

@@ -118,7 +118,9 @@ TEST(Camera, PresetsAndFollow) {
     const glm::vec3 root2 = scene.motions[0].at(scene.motions[0].frame_at(2.5), kRoot);
     EXPECT_NEAR(later.target.z, root2.z, 1e-5f);
     EXPECT_GT(glm::length(later.target - follow.target), 0.5f);
-    EXPECT_FLOAT_EQ(follow.distance, 4.0f);  // one body fits at the default distance
+    // One adult body with its head ball fits a little beyond the default 4 m.
+    EXPECT_GE(follow.distance, 4.0f);
+    EXPECT_LT(follow.distance, 5.0f);
     // Several bodies far apart: following backs off until every current pose is in view.
     Scene wide = scene;
     wide.motions.push_back(scene.motions[0]);
@@ -285,7 +287,7 @@ TEST(Scene, SequenceFilmStripForMotionsInPlace) {
     }
     // Framing covers the spread poses.
     const CameraScene cs = camera_scene(scene);
-    EXPECT_EQ(cs.points.size(), 5u * kNumJoints);
+    EXPECT_EQ(cs.points.size(), 5u * (kNumJoints + 1));  // the joints and the head top of each pose
     EXPECT_GT(cs.bounds.size().x, 4 * 0.55f);
     scene.options.sequence_spacing = 0.0f;
     EXPECT_EQ(sequence_pose_offset(scene, 0, 3), glm::vec3(0.0f));

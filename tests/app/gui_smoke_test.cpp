@@ -28,6 +28,7 @@
 
 #include "motion/file_io.h"
 #include "renderer/offscreen.h"
+#include "tests/image_compare.h"
 #include "tests/test_support.h"
 
 namespace fs = std::filesystem;
@@ -81,16 +82,7 @@ std::string random_bundle(std::string* why_not) {
     return bundle.string();
 }
 
-struct Rect {
-    int x = 0, y = 0, w = 0, h = 0;
-    bool contains(int px, int py) const { return px >= x && px < x + w && py >= y && py < y + h; }
-};
-
-struct Diff {
-    double failing_fraction = 0;  // pixels with a channel off by more than kChannelTolerance
-    double mean_abs = 0;          // over all channels, in 1/255
-    Image diff;
-};
+using test::PixelRect;
 
 // Text is drawn by the same ImGui build with the same font atlas on the same rasteriser, so glyphs
 // match exactly; what may move is antialiased edges of text and capsules by a pixel when a value
@@ -101,41 +93,9 @@ constexpr int kChannelTolerance = 24;
 constexpr double kMaxFailingFraction = 0.015;
 constexpr double kMaxMeanAbs = 2.0;
 
-// Compares everything outside `skip`.
-Diff compare(const Image& a, const Image& b, const Rect& skip) {
-    Diff d;
-    d.diff.width = a.width;
-    d.diff.height = a.height;
-    d.diff.rgb.assign(a.rgb.size(), 0);
-    size_t failing = 0, compared = 0;
-    double sum = 0;
-    for (size_t p = 0; p < a.rgb.size() / 3; ++p) {
-        if (skip.contains(static_cast<int>(p % static_cast<size_t>(a.width)), static_cast<int>(p / static_cast<size_t>(a.width)))) {
-            d.diff.rgb[p * 3 + 2] = 80;  // blue: not compared
-            continue;
-        }
-        ++compared;
-        int worst = 0;
-        for (int c = 0; c < 3; ++c) {
-            const int delta = std::abs(int(a.rgb[p * 3 + c]) - int(b.rgb[p * 3 + c]));
-            worst = std::max(worst, delta);
-            sum += delta;
-        }
-        if (worst > kChannelTolerance) {
-            ++failing;
-            d.diff.rgb[p * 3] = 255;
-        } else {
-            d.diff.rgb[p * 3 + 1] = static_cast<std::uint8_t>(std::min(255, worst * 8));
-        }
-    }
-    d.failing_fraction = static_cast<double>(failing) / static_cast<double>(std::max<size_t>(compared, 1));
-    d.mean_abs = sum / static_cast<double>(std::max<size_t>(compared, 1) * 3);
-    return d;
-}
-
 // Fraction of a rectangle's pixels in clear colour (channel spread > 80): the tinted bodies and
 // contact markers; the stage (background, floor, grid, shadows) is grey.
-double coloured_fraction(const Image& im, const Rect& r) {
+double coloured_fraction(const Image& im, const PixelRect& r) {
     size_t n = 0, total = 0;
     for (int y = r.y; y < r.y + r.h && y < im.height; ++y)
         for (int x = r.x; x < r.x + r.w && x < im.width; ++x) {
@@ -236,7 +196,7 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     ASSERT_EQ(actual.width, 1280);
     ASSERT_EQ(actual.height, 720);
     const std::string renderer = line_after(out, "gui-script: gl: ");
-    Rect viewport;
+    PixelRect viewport;
     std::istringstream(line_after(out, "gui-script: viewport: ")) >> viewport.x >> viewport.y >> viewport.w >> viewport.h;
     ASSERT_GT(viewport.w, 200) << out;
     ASSERT_GT(viewport.h, 200) << out;
@@ -265,12 +225,12 @@ TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     const Image expected = decode_png(read_file(golden), golden);
     ASSERT_EQ(expected.width, actual.width);
     ASSERT_EQ(expected.height, actual.height);
-    const Diff d = compare(actual, expected, viewport);
-    if (d.failing_fraction > kMaxFailingFraction || d.mean_abs > kMaxMeanAbs) {
+    const test::ImageDiff d = test::compare_images(actual, expected, kChannelTolerance, viewport);
+    if (d.failing_fraction() > kMaxFailingFraction || d.mean_abs > kMaxMeanAbs) {
         write_png(dir + "/actual.png", actual);
         write_png(dir + "/expected.png", expected);
         write_png(dir + "/diff.png", d.diff);
-        ADD_FAILURE() << "screenshot differs from " << golden << ": " << d.failing_fraction * 100 << " % of pixels off by more than "
+        ADD_FAILURE() << "screenshot differs from " << golden << ": " << d.failing_fraction() * 100 << " % of pixels off by more than "
                       << kChannelTolerance << "/255 (max " << kMaxFailingFraction * 100 << " %), mean " << d.mean_abs
                       << "/255 (max " << kMaxMeanAbs << "); actual, expected and diff in " << dir;
     }

@@ -20,40 +20,18 @@
 
 #include "motion/file_io.h"
 #include "renderer/offscreen.h"
+#include "tests/image_compare.h"
 
 namespace tv::test {
 
 constexpr int kChannelTolerance = 4;
 constexpr double kMaxFailingFraction = 0.001;
 
-struct ImageDiff {
-    bool same_size = false;
-    long long failing = 0;
-    long long total = 0;
-    int max_channel_error = 0;
-    double failing_fraction() const { return total ? static_cast<double>(failing) / total : 1.0; }
-    bool passes() const { return same_size && failing_fraction() <= kMaxFailingFraction; }
-};
-
-inline ImageDiff compare_images(const Image& actual, const Image& expected, Image* diff_out = nullptr) {
-    ImageDiff d;
-    d.same_size = actual.width == expected.width && actual.height == expected.height;
-    if (!d.same_size) return d;
-    d.total = static_cast<long long>(actual.width) * actual.height;
-    Image diff = actual;
-    for (long long i = 0; i < d.total; ++i) {
-        int worst = 0;
-        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(actual.rgb[i * 3 + c]) - int(expected.rgb[i * 3 + c])));
-        d.max_channel_error = std::max(d.max_channel_error, worst);
-        const bool fail = worst > kChannelTolerance;
-        if (fail) ++d.failing;
-        // Diff image: failing pixels red, passing ones a faint grey copy of the expected image.
-        for (int c = 0; c < 3; ++c)
-            diff.rgb[i * 3 + c] = fail ? (c == 0 ? 255 : 0) : static_cast<std::uint8_t>(200 + expected.rgb[i * 3 + c] / 5);
-    }
-    if (diff_out) *diff_out = diff;
-    return d;
+// The renderer's pass rule on compare_images (tests/image_compare.h).
+inline ImageDiff compare_to_golden(const Image& actual, const Image& expected) {
+    return compare_images(actual, expected, kChannelTolerance);
 }
+inline bool passes_golden(const ImageDiff& d) { return d.same_size && d.failing_fraction() <= kMaxFailingFraction; }
 
 inline std::string golden_dir() { return std::string(TEMOS_VIZ_SOURCE_DIR) + "/tests/renderer/goldens"; }
 
@@ -102,15 +80,14 @@ inline void expect_matches_golden(const std::string& name, const Image& actual, 
                   << "* from the rasteriser, not from the code. Tolerances are NOT loosened.\n"
                   << "*****************************************************************\n";
     }
-    Image diff;
-    const ImageDiff d = compare_images(actual, expected, &diff);
-    if (!d.passes()) {
+    const ImageDiff d = compare_to_golden(actual, expected);
+    if (!passes_golden(d)) {
         const std::filesystem::path out = std::filesystem::current_path() / "golden_failures";
         std::filesystem::create_directories(out);
         write_png((out / (name + ".actual.png")).string(), actual);
         write_png((out / (name + ".expected.png")).string(), expected);
-        if (d.same_size) write_png((out / (name + ".diff.png")).string(), diff);
-        ADD_FAILURE() << "golden '" << name << "' differs: " << d.failing << " of " << d.total << " pixels ("
+        if (d.same_size) write_png((out / (name + ".diff.png")).string(), d.diff);
+        ADD_FAILURE() << "golden '" << name << "' differs: " << d.failing << " of " << d.compared << " pixels ("
                       << 100.0 * d.failing_fraction() << " %, limit " << 100.0 * kMaxFailingFraction
                       << " %) off by more than " << kChannelTolerance << "/255, max error " << d.max_channel_error
                       << (d.same_size ? "" : " (size differs)") << "; images in " << out.string()

@@ -86,8 +86,8 @@ TEST(RendererGolden, DetectsChangedColour) {
     ASSERT_TRUE(test::load_golden("one_clip_frame20", golden, golden_renderer));
     Scene scene = one_walker(20);
     scene.options.style.chain_colors[kLeftLeg] = glm::vec3(0.10f, 0.36f, 0.78f);  // blue, slightly shifted
-    const test::ImageDiff d = test::compare_images(render(scene, parse_camera_spec("auto")), golden);
-    EXPECT_FALSE(d.passes()) << "a changed left-leg colour went unnoticed (" << d.failing << " pixels differ)";
+    const test::ImageDiff d = test::compare_to_golden(render(scene, parse_camera_spec("auto")), golden);
+    EXPECT_FALSE(test::passes_golden(d)) << "a changed left-leg colour went unnoticed (" << d.failing << " pixels differ)";
 }
 
 TEST(RendererGolden, DetectsChangedCamera) {
@@ -97,8 +97,8 @@ TEST(RendererGolden, DetectsChangedCamera) {
     ASSERT_TRUE(test::load_golden("one_clip_frame20", golden, golden_renderer));
     Camera camera = parse_camera_spec("auto");
     camera.elevation_deg += 2.0f;  // (kAuto picks the azimuth from the scene; the elevation is kept)
-    const test::ImageDiff d = test::compare_images(render(one_walker(20), camera), golden);
-    EXPECT_FALSE(d.passes()) << "a 2-degree elevation change went unnoticed (" << d.failing << " pixels differ)";
+    const test::ImageDiff d = test::compare_to_golden(render(one_walker(20), camera), golden);
+    EXPECT_FALSE(test::passes_golden(d)) << "a 2-degree elevation change went unnoticed (" << d.failing << " pixels differ)";
 }
 
 TEST(RendererGolden, Deterministic) {

@@ -8,6 +8,7 @@
 
 #include "motion/gltf_export.h"
 #include "motion/npy.h"
+#include "tests/app/random_bundle.h"
 #include "tests/test_support.h"
 
 namespace tv {
@@ -18,44 +19,11 @@ namespace fs = std::filesystem;
 const std::string kBinary = TEMOS_VIZ_BINARY;
 const std::string kSource = TEMOS_VIZ_SOURCE_DIR;
 
-std::string model_bundle(std::string* why_not) {
-    if (fs::exists(kSource + "/assets/default-model/config.json")) return kSource + "/assets/default-model";
-    const fs::path root = fs::temp_directory_path() / "temos-viz-export-test-model";
-    const fs::path bundle = root / "bundle";
-    if (fs::exists(bundle / "config.json")) return bundle.string();
-    if (test::run_command("/usr/bin/python3 -c 'import torch' >/dev/null") != 0) {
-        *why_not = "no default model, and /usr/bin/python3 has no torch to make a random one";
-        return "";
-    }
-    const std::string vocab = (test::shared_data_dir().empty() ? kSource + "/../shared/data" : test::shared_data_dir()) +
-                              "/fixtures/bert/vocab.txt";
-    if (!fs::exists(vocab)) {
-        *why_not = "no default model, and no DistilBERT vocab.txt to make a random one (" + vocab + ")";
-        return "";
-    }
-    fs::remove_all(root);
-    fs::create_directories(root);
-    const std::string release = (root / "release").string();
-    const std::string cmd = "/usr/bin/python3 " + kSource + "/tools/temos_reference.py checkpoint --out " + release +
-                            " --seed 7 && /usr/bin/python3 " + kSource + "/tools/convert_temos_checkpoint.py --run " + release +
-                            "/pretrained_models/kit-mmm-xyz/3l49g7hv --stats " + release +
-                            "/deps/transforms/joints2jfeats/rifke/kit-mmm-xyz --vocab " + vocab + " --out " +
-                            (root / "bundle.tmp").string();
-    std::string out;
-    if (test::run_command(cmd, &out) != 0) {
-        *why_not = "could not make a random bundle: " + out;
-        return "";
-    }
-    fs::remove_all(release);
-    fs::rename(root / "bundle.tmp", bundle);
-    return bundle.string();
-}
-
 TEST(CliExportGenerated, SamplesAndInterpolationStrip) {
     if (!fs::exists(kBinary)) GTEST_SKIP() << "skipped: " << kBinary << " not built";
-    std::string why_not;
-    const std::string model = model_bundle(&why_not);
-    if (model.empty()) GTEST_SKIP() << "skipped: " << why_not;
+    std::string model = test::shipped_default_model(), why_not;
+    if (model.empty()) model = test::official_random_bundle(&why_not);
+    if (model.empty()) GTEST_SKIP() << "skipped: no default model, and " << why_not;
     const std::string dir = test::make_temp_dir("generated");
     const std::string base = kBinary + " --headless --model " + model + " ";
     std::string out;

@@ -28,6 +28,7 @@
 
 #include "motion/file_io.h"
 #include "renderer/offscreen.h"
+#include "tests/app/random_bundle.h"
 #include "tests/image_compare.h"
 #include "tests/test_support.h"
 
@@ -37,50 +38,6 @@ namespace tv {
 namespace {
 
 bool have_program(const std::string& name) { return test::run_command("command -v " + name + " >/dev/null") == 0; }
-
-std::string default_model() {
-    const std::string dir = std::string(TEMOS_VIZ_SOURCE_DIR) + "/assets/default-model";
-    return fs::exists(dir + "/config.json") ? dir : "";
-}
-
-// A random bundle of the official architecture, made once per machine (about 30 s) and reused.
-std::string random_bundle(std::string* why_not) {
-    const fs::path root = fs::temp_directory_path() / "temos-viz-gui-test-model";
-    const fs::path bundle = root / "bundle";
-    if (fs::exists(bundle / "config.json")) return bundle.string();
-    if (test::run_command("/usr/bin/python3 -c 'import torch' >/dev/null") != 0) {
-        *why_not = "no default model and /usr/bin/python3 has no torch to make a random one";
-        return "";
-    }
-    const std::string src = TEMOS_VIZ_SOURCE_DIR;
-    const std::string vocab = test::shared_data_dir().empty() ? src + "/../shared/data/fixtures/bert/vocab.txt"
-                                                              : test::shared_data_dir() + "/fixtures/bert/vocab.txt";
-    if (!fs::exists(vocab)) {
-        *why_not = "no default model, and no DistilBERT vocab.txt for a random one (" + vocab + ")";
-        return "";
-    }
-    fs::remove_all(root);
-    fs::create_directories(root);
-    const std::string rel = (root / "release").string();
-    std::string out;
-    // temos_reference.py seeds torch only after building the model, so parameters created in
-    // constructors (e.g. the mu/logvar tokens) would differ per run; seeding first makes the
-    // bundle, and with it the golden, the same on every machine.
-    const std::string cmd = "/usr/bin/python3 -c \"import runpy, sys, torch; torch.manual_seed(1234); "
-                            "sys.argv = ['temos_reference.py', 'checkpoint', '--out', '" + rel + "', '--seed', '1234']; "
-                            "runpy.run_path('" + src + "/tools/temos_reference.py', run_name='__main__')\" && " +
-                            "/usr/bin/python3 " + src + "/tools/convert_temos_checkpoint.py --run " + rel +
-                            "/pretrained_models/kit-mmm-xyz/3l49g7hv --stats " + rel +
-                            "/deps/transforms/joints2jfeats/rifke/kit-mmm-xyz --vocab " + vocab + " --out " +
-                            (root / "bundle.tmp").string();
-    if (test::run_command(cmd, &out) != 0) {
-        *why_not = "could not make a random bundle: " + out;
-        return "";
-    }
-    fs::remove_all(rel);  // the fake release is only an input of the converter
-    fs::rename(root / "bundle.tmp", bundle);
-    return bundle.string();
-}
 
 using test::PixelRect;
 
@@ -145,10 +102,10 @@ std::string line_after(const std::string& text, const std::string& prefix) {
 
 TEST(GuiSmoke, GenerateScrubInterpolateScreenshot) {
     if (!have_program("xvfb-run") || !have_program("Xvfb")) GTEST_SKIP() << "skipped: xvfb-run/Xvfb not installed (apt-get install xvfb xauth)";
-    std::string model = default_model(), why_not;
+    std::string model = test::shipped_default_model(), why_not;
     const std::string model_name = model.empty() ? "random" : "default";
-    if (model.empty()) model = random_bundle(&why_not);
-    if (model.empty()) GTEST_SKIP() << "skipped: " << why_not;
+    if (model.empty()) model = test::official_random_bundle(&why_not);
+    if (model.empty()) GTEST_SKIP() << "skipped: no default model, and " << why_not;
 
     const std::string dir = test::make_temp_dir("gui_smoke");
     const std::string shot = dir + "/smoke.png";

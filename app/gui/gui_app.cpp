@@ -38,13 +38,13 @@
 #include <imgui_impl_opengl3.h>
 #include <imgui_stdlib.h>
 
-#include "app/commands.h"
 #include "app/gui/file_dialog.h"
 #include "app/gui/glfw_context.h"
 #include "app/gui/viewport_target.h"
 #include "app/state/gui_script.h"
 #include "app/state/interpolation_cache.h"
 #include "app/state/latent_math.h"
+#include "motion/export_file.h"
 #include "model/latent_interpolation.h"
 #include "app/state/request_worker.h"
 #include "app/state/sample_set.h"
@@ -784,10 +784,7 @@ struct GuiApp::Impl {
             return;
         }
         submit("export", "exporting " + fs::path(path).filename().string(), [=](const JobContext&) {
-            CliParams p;
-            p.export_path = path;
-            check_export_request(p);
-            export_motions(motions, p);
+            export_motions_to_file(path, motions, ExportFileOptions{});
             return std::function<void(Impl&)>([=](Impl& app) {
                 app.set_info(format("exported %d motion%s to ", static_cast<int>(motions.size()), motions.size() == 1 ? "" : "s") + path);
             });

@@ -7,6 +7,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -48,6 +49,9 @@ std::unique_ptr<GlfwContext> GlfwContext::open(const WindowOptions& options) {
                                  " (no display? use --headless, or run under xvfb-run)");
     XSetErrorHandler(report_x_error);
     XSetIOErrorHandler(exit_on_lost_x_connection);
+    // A write to a dead X server raises SIGPIPE, which would end the process before Xlib reports
+    // the lost connection; ignored, the write fails and the handler above speaks.
+    std::signal(SIGPIPE, SIG_IGN);
     glfwDefaultWindowHints();
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);

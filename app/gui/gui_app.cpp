@@ -188,7 +188,7 @@ const ImVec4 kOkColour(0.45f, 0.80f, 0.50f, 1);
 // [SECTION] Impl: the state of the window
 // ============================================================================================
 struct GuiApp::Impl {
-    CliParams params;
+    GuiStart params;
     bool scripted = false;
     bool bench = false;
 
@@ -285,7 +285,7 @@ struct GuiApp::Impl {
     double sweep_started = 0;
     BenchFigures figures;
 
-    explicit Impl(const CliParams& p) : params(p), scripted(!p.gui_script.empty()), bench(p.bench) {}
+    explicit Impl(const GuiStart& p) : params(p), scripted(!p.gui_script.empty()), bench(p.bench) {}
 
     void set_error(const std::string& m) {
         error_message = m;
@@ -335,8 +335,7 @@ struct GuiApp::Impl {
         if (params.seed != 0 || scripted) seed = params.seed;
         if (params.fact != 1.0 || scripted) fact = static_cast<float>(params.fact);
         if (params.mean) mean_latent = true;
-        if (params.duration.value > 0)
-            duration_seconds = params.duration.in_frames ? params.duration.value / kTemosFps : params.duration.value;
+        if (params.duration_seconds > 0) duration_seconds = params.duration_seconds;
         if (scripted) {
             prompt.clear();
             duration_seconds = kTemosDefaultSeconds;
@@ -344,10 +343,9 @@ struct GuiApp::Impl {
         }
 
         WindowOptions wo;
-        // --size wins; otherwise the size the window had when it was last closed.
-        const bool size_given = params.width != CliParams{}.width || params.height != CliParams{}.height;
-        wo.width = size_given ? params.width : settings.window_width;
-        wo.height = size_given ? params.height : settings.window_height;
+        // A given size wins; otherwise the size the window had when it was last closed.
+        wo.width = params.width > 0 ? params.width : settings.window_width;
+        wo.height = params.height > 0 ? params.height : settings.window_height;
         wo.vsync = !bench;
         window = GlfwContext::open(wo);
         load_gl_functions(window->proc_loader());
@@ -1965,7 +1963,7 @@ struct GuiApp::Impl {
     }
 };
 
-GuiApp::GuiApp(const CliParams& params) : impl_(std::make_unique<Impl>(params)) { impl_->init(); }
+GuiApp::GuiApp(const GuiStart& start) : impl_(std::make_unique<Impl>(start)) { impl_->init(); }
 
 GuiApp::~GuiApp() = default;
 

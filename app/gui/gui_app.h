@@ -8,14 +8,31 @@
 #pragma once
 
 #include <memory>
-
-#include "app/cli.h"
+#include <string>
+#include <vector>
 
 namespace tv {
 
+// What the window starts with (app/gui_main.cpp fills it from the command line). Unset fields keep
+// the remembered settings.
+struct GuiStart {
+    std::string model_dir;                  // the model to load (else the last one, else the default)
+    std::vector<std::string> motion_files;  // imported at start
+    std::vector<std::string> texts;         // the first is the prompt, generated at start
+    std::vector<std::string> interpolate;   // two ends (texts or motion files) for the panel
+    int samples = 1;
+    long long seed = 0;
+    double fact = 1.0;
+    bool mean = false;
+    double duration_seconds = 0;  // 0: remembered
+    int width = 0, height = 0;    // 0: the size the window had when it was last closed
+    std::string gui_script;       // drive the window from this script, then exit
+    bool bench = false;           // with gui_script: print frame-time figures
+};
+
 class GuiApp {
 public:
-    explicit GuiApp(const CliParams& params);
+    explicit GuiApp(const GuiStart& start);
     ~GuiApp();
     GuiApp(const GuiApp&) = delete;
     GuiApp& operator=(const GuiApp&) = delete;

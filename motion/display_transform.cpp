@@ -15,6 +15,10 @@ glm::vec3 display_head_centre(const glm::vec3& lower_neck, const glm::vec3& uppe
     return upper_neck + kDisplayHeadRadius * up;
 }
 
+glm::vec3 display_head_top(const glm::vec3& lower_neck, const glm::vec3& upper_neck) {
+    return display_head_centre(lower_neck, upper_neck) + glm::vec3(0.0f, kDisplayHeadRadius, 0.0f);
+}
+
 float motion_min_height(const Motion& motion) {
     if (motion.joints.empty()) return 0.0f;
     float lo = motion.joints[0].y;

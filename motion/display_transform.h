@@ -31,6 +31,8 @@ constexpr float kDisplayScale = 1.8e-3f;  // metres per MMM unit on screen and i
 constexpr float kDisplayHeadRadius = 0.5f * kMmmHeadLength * kDisplayScale;
 // Its centre for neck joints in the display frame (straight up when the neck has no length).
 glm::vec3 display_head_centre(const glm::vec3& lower_neck, const glm::vec3& upper_neck);
+// Its highest point: what a camera must keep in view and what a user measures a body's height to.
+glm::vec3 display_head_top(const glm::vec3& lower_neck, const glm::vec3& upper_neck);
 
 inline glm::vec3 temos_to_display(const glm::vec3& p) {
     return glm::vec3(-p.x * kDisplayScale, p.y * kDisplayScale, p.z * kDisplayScale);

@@ -10,6 +10,7 @@
 
 #include "motion/display_transform.h"
 #include "motion/error.h"
+#include "motion/export_frame.h"
 #include "motion/foot_contact.h"
 #include "motion/format.h"
 #include "motion/rotation_solver.h"
@@ -25,11 +26,10 @@ void line(std::string& out, const char* key, const std::string& value) {
 
 double exported_height_m(const Motion& motion) {
     try {
-        validate_motion_for_export(motion, "motion");
-        Motion display = motion;
-        display.joints = motion_to_display(motion);
-        const RestSkeleton rest = build_rest_skeleton({&display});
-        return display_head_centre(rest.world[kBLN], rest.world[kBUN]).y + kDisplayHeadRadius;
+        // The exporters' own preparation and rest skeleton, so the figure is the exported body's.
+        const std::vector<Motion> prepared = prepare_motions_for_export({motion}, 0.0);
+        const RestSkeleton rest = build_rest_skeleton({&prepared[0]});
+        return display_head_top(rest.world[kBLN], rest.world[kBUN]).y;
     } catch (const InputError&) {
         return 0.0;
     }

@@ -79,23 +79,19 @@ void discard(TemporaryNode* node) {
     node->live = false;
 }
 
-[[noreturn]] void fail(const std::string& target, const std::string& message) {
-    throw InputError(target + ": " + message);
-}
-
 // Writes bytes to node's temporary; on failure removes it and throws naming the target.
 void write_temporary(TemporaryNode* node, const std::string& target, const std::string& bytes) {
     std::FILE* f = std::fopen(node->path.c_str(), "wb");
     if (!f) {
         node->live = false;
-        fail(target, std::string("cannot create a file in its folder: ") + std::strerror(errno));
+        throw_input_error(target, 0, std::string("cannot create a file in its folder: ") + std::strerror(errno));
     }
     const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
     const int saved = errno;
     const bool closed = std::fclose(f) == 0;
     if (!written || !closed) {
         discard(node);
-        fail(target, std::string("write failed: ") + std::strerror(written ? errno : saved));
+        throw_input_error(target, 0, std::string("write failed: ") + std::strerror(written ? errno : saved));
     }
 }
 
@@ -103,7 +99,7 @@ void rename_into_place(TemporaryNode* node, const std::string& target) {
     if (std::rename(node->path.c_str(), target.c_str()) != 0) {
         const int saved = errno;
         discard(node);
-        fail(target, std::string("cannot rename the finished file into place: ") + std::strerror(saved));
+        throw_input_error(target, 0, std::string("cannot rename the finished file into place: ") + std::strerror(saved));
     }
     node->live = false;
 }

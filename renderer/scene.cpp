@@ -225,7 +225,7 @@ namespace {
 // ball, which reaches 0.234 m above the last joint (BUN).
 void add_pose_points(std::vector<glm::vec3>& out, const SceneMotion& m, int f, const glm::vec3& offset) {
     for (int j = 0; j < kNumJoints; ++j) out.push_back(m.at(f, j) + offset);
-    out.push_back(display_head_centre(m.at(f, kBLN), m.at(f, kBUN)) + glm::vec3(0.0f, kDisplayHeadRadius, 0.0f) + offset);
+    out.push_back(display_head_top(m.at(f, kBLN), m.at(f, kBUN)) + offset);
 }
 
 }  // namespace

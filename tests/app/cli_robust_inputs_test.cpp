@@ -8,10 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "motion/file_io.h"
 #include "motion/npy.h"
+#include "tests/app/cli_support.h"
 #include "tests/test_support.h"
 
 namespace fs = std::filesystem;
@@ -19,11 +19,8 @@ namespace fs = std::filesystem;
 namespace tv {
 namespace {
 
-int run_cli(const std::string& args, std::string* log) {
-    return test::run_command("timeout 60 " + std::string(TEMOS_VIZ_BINARY) + " " + args, log);
-}
-
-void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+// The CLI with a 60 s limit (tests/app/cli_support.h), so a hang fails the test.
+int run_cli(const std::string& args, std::string* log) { return test::run_cli_within(60, args, log); }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
     for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
@@ -46,10 +43,10 @@ protected:
 
 TEST_F(CliRobustInputs, BvhWithByteOrderMarkOrCrLineEndsIsRead) {
     std::string log;
-    write_text(dir + "/bom.bvh", "\xEF\xBB\xBF" + bvh);
+    write_file_atomically(dir + "/bom.bvh", "\xEF\xBB\xBF" + bvh);
     EXPECT_EQ(run_cli("--headless --motion " + dir + "/bom.bvh --info", &log), 0) << log;
     EXPECT_NE(log.find("frames:        30 at 12.5 fps"), std::string::npos) << log;
-    write_text(dir + "/cr.bvh", replace_all(bvh, "\n", "\r"));
+    write_file_atomically(dir + "/cr.bvh", replace_all(bvh, "\n", "\r"));
     EXPECT_EQ(run_cli("--headless --motion " + dir + "/cr.bvh --info", &log), 0) << log;
     EXPECT_NE(log.find("frames:        30 at 12.5 fps"), std::string::npos) << log;
 }
@@ -58,7 +55,7 @@ TEST_F(CliRobustInputs, BvhWithAJointNameTwiceIsRefusedNamingBothLines) {
     std::string log;
     const std::string twice = replace_all(bvh, "JOINT Knee.R", "JOINT Knee.L");
     ASSERT_NE(twice, bvh);
-    write_text(dir + "/twice.bvh", twice);
+    write_file_atomically(dir + "/twice.bvh", twice);
     EXPECT_EQ(run_cli("--headless --motion " + dir + "/twice.bvh --info", &log), 2) << log;
     EXPECT_NE(log.find("twice.bvh:"), std::string::npos) << log;
     EXPECT_NE(log.find("joint name 'Knee.L' again (first on line"), std::string::npos) << log;
@@ -107,16 +104,16 @@ TEST_F(CliRobustInputs, VocabularyChecksNameTheFileAndField) {
     const std::string vocab = read_file(copy + "/glove_vocab.txt");
     const std::string generate = "--headless --model " + copy + " --text \"a person walks\" --export " + dir + "/v.npy";
     std::string log;
-    write_text(copy + "/glove_vocab.txt", replace_all(vocab, "\n", "\r\n"));  // edited on Windows: still read
+    write_file_atomically(copy + "/glove_vocab.txt", replace_all(vocab, "\n", "\r\n"));  // edited on Windows: still read
     EXPECT_EQ(run_cli(generate, &log), 0) << log;
     const size_t second_line = vocab.find('\n') + 1;
     const std::string first_word = vocab.substr(0, vocab.find('\n'));
-    write_text(copy + "/glove_vocab.txt",
+    write_file_atomically(copy + "/glove_vocab.txt",
                vocab.substr(0, second_line) + first_word + vocab.substr(vocab.find('\n', second_line)));
     EXPECT_EQ(run_cli(generate, &log), 2) << log;
     EXPECT_NE(log.find("glove_vocab.txt:2: word '" + first_word + "' again (first on line 1)"), std::string::npos) << log;
-    write_text(copy + "/glove_vocab.txt", vocab);
-    write_text(copy + "/config.json", replace_all(read_file(model + "/config.json"), "\"vocab_size\": 30030", "\"vocab_size\": 30000"));
+    write_file_atomically(copy + "/glove_vocab.txt", vocab);
+    write_file_atomically(copy + "/config.json", replace_all(read_file(model + "/config.json"), "\"vocab_size\": 30030", "\"vocab_size\": 30000"));
     EXPECT_EQ(run_cli(generate, &log), 2) << log;
     EXPECT_NE(log.find("config.json: text_encoder.glove.vocab_size is 30000, but"), std::string::npos) << log;
 }

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "motion/file_io.h"
+#include "tests/app/cli_support.h"
 #include "tests/test_support.h"
 
 namespace fs = std::filesystem;
@@ -18,10 +19,8 @@ namespace fs = std::filesystem;
 namespace tv {
 namespace {
 
-// Runs the CLI with a 30 s limit, so a hang fails the test instead of blocking it.
-int run_cli(const std::string& args, std::string* log) {
-    return test::run_command("timeout 30 " + std::string(TEMOS_VIZ_BINARY) + " " + args, log);
-}
+// The CLI with a 30 s limit (tests/app/cli_support.h).
+int run_cli(const std::string& args, std::string* log) { return test::run_cli_within(30, args, log); }
 
 class CliRobust : public ::testing::Test {
 protected:

@@ -20,6 +20,11 @@ inline int run_headless(const std::string& args, std::string* output = nullptr) 
     return run_command(kBinary + " --headless " + args, output);
 }
 
+// Runs `temos-viz ARGS` with a time limit, so that a hang fails the test instead of blocking it.
+inline int run_cli_within(int seconds, const std::string& args, std::string* output) {
+    return run_command("timeout " + std::to_string(seconds) + " " + kBinary + " " + args, output);
+}
+
 // Writes dir/name as the official sampling scripts write a motion: [T,21,3] float64 at 100 fps
 // (m upsampled 8x from 12.5 fps); returns the path.
 inline std::string write_official_clip(const std::string& dir, const std::string& name, const Motion& m) {

@@ -15,7 +15,6 @@
 #include "model/temos.h"
 #include "motion/error.h"
 #include "motion/format.h"
-#include "motion/import.h"
 
 namespace tv {
 namespace {
@@ -27,11 +26,7 @@ LatentEndpoint endpoint_from_arg(const std::string& arg) {
     const fs::path p(arg);
     std::string ext = p.extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if ((ext == ".bvh" || ext == ".npy" || ext == ".csv") && fs::is_regular_file(p, ec)) {
-        Motion m = load_motion_file(arg);
-        if (m.label.empty()) m.label = p.filename().string();
-        return LatentEndpoint::from_motion(std::move(m));
-    }
+    if ((ext == ".bvh" || ext == ".npy" || ext == ".csv") && fs::is_regular_file(p, ec)) return LatentEndpoint::from_file(arg);
     if (ext == ".bvh" || ext == ".npy")
         throw InputError("--interpolate: '" + arg + "' looks like a motion file but does not exist");
     return LatentEndpoint::from_text(arg);
@@ -83,7 +78,7 @@ std::vector<Motion> generate_motions(const CliParams& params) {
         o.fact = params.fact;
         o.mean = params.mean;
         o.frames = frames;
-        std::vector<Motion> motions = model->generate(text, o);
+        std::vector<Motion> motions = model->generate(text, o).motions;
         for (Motion& m : motions) {
             if (params.texts.size() > 1) m.label = "t" + std::to_string(t + 1) + " " + m.label;
             out.push_back(std::move(m));
@@ -102,7 +97,7 @@ std::vector<Motion> generate_motions(const CliParams& params) {
         o.seed = params.seed;
         o.fact = params.fact;
         o.frames = frames;
-        std::vector<Motion> motions = model->interpolate(a, b, o);
+        std::vector<Motion> motions = model->interpolate(a, b, o).motions;
         for (Motion& m : motions) out.push_back(std::move(m));
     }
     return out;

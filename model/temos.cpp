@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <tuple>
 #include <mutex>
 #include <sstream>
 
@@ -16,6 +18,7 @@
 #include "model/temos_net_torch.h"
 #include "motion/error.h"
 #include "motion/features.h"
+#include "motion/import.h"
 
 namespace tv {
 
@@ -149,7 +152,8 @@ struct Temos::Impl {
     }
 
     LatentGaussian endpoint(const LatentEndpoint& e) {
-        if (e.is_motion()) return encode_motion(e.motion);
+        if (e.motion.frames() > 0) return encode_motion(e.motion);
+        if (!e.motion_file.empty()) return encode_motion(load_motion_file(e.motion_file));
         return encode_one(e.text).latent;
     }
 };
@@ -351,20 +355,21 @@ std::vector<Motion> Temos::decode(const std::vector<std::vector<float>>& latents
     return impl_->to_motions(impl_->decode_normalised(latents, frames), frames);
 }
 
-std::vector<Motion> Temos::generate(const std::string& text, const GenerateOptions& o) {
+Generation Temos::generate(const std::string& text, const GenerateOptions& o) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     impl_->set_threads();
     if (o.samples < 1 || o.samples > kTemosMaxSamples)
         throw InputError("--samples: must be 1.." + std::to_string(kTemosMaxSamples) + ", got " + std::to_string(o.samples));
     if (o.frames < 1 || o.frames > kTemosMaxFrames)
         throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
-    EncodedText enc = impl_->encode_one(text);
+    Generation g;
+    g.text = impl_->encode_one(text);
     SampleOptions so = o;
     if (so.mean) so.samples = 1;  // z = mu: every sample would be the same motion
-    auto latents = sample_latents(enc.latent, so);
-    auto motions = impl_->to_motions(impl_->decode_normalised(latents, o.frames), o.frames);
-    for (size_t i = 0; i < motions.size(); ++i) {
-        Motion& m = motions[i];
+    g.latents = sample_latents(g.text.latent, so);
+    g.motions = impl_->to_motions(impl_->decode_normalised(g.latents, o.frames), o.frames);
+    for (size_t i = 0; i < g.motions.size(); ++i) {
+        Motion& m = g.motions[i];
         m.label = o.mean ? "mean" : "#" + std::to_string(i + 1);
         m.provenance.source = "text";
         m.provenance.text = text;
@@ -372,34 +377,50 @@ std::vector<Motion> Temos::generate(const std::string& text, const GenerateOptio
         m.provenance.fact = o.mean ? 0.0f : static_cast<float>(o.fact);
         m.provenance.sample_index = static_cast<int>(i);
     }
-    return motions;
+    return g;
 }
 
-std::vector<Motion> Temos::interpolate(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& o) {
+std::string LatentEndpoint::name() const {
+    if (motion.frames() > 0) return motion.label;
+    if (!motion_file.empty()) return std::filesystem::path(motion_file).filename().string();
+    return text;
+}
+
+bool InterpolationOptions::operator<(const InterpolationOptions& o) const {
+    return std::tie(spherical, use_mean, seed, fact, frames) < std::tie(o.spherical, o.use_mean, o.seed, o.fact, o.frames);
+}
+
+LatentGaussian Temos::encode_endpoint(const LatentEndpoint& end) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     impl_->set_threads();
-    const auto alphas = interpolation_alphas(o.steps);
+    return impl_->endpoint(end);
+}
+
+std::vector<std::vector<float>> Temos::interpolation_latents(const LatentGaussian& a, const LatentGaussian& b,
+                                                             const std::vector<double>& alphas,
+                                                             const InterpolationOptions& o) const {
+    if (o.use_mean) return interpolate_latents(a.mu, b.mu, alphas, o.spherical);
+    // ONE eps for both ends: the same "diverse sample" seen from A and from B.
+    SampleOptions so;
+    so.samples = 1;
+    so.seed = o.seed;
+    so.fact = o.fact;
+    return interpolate_latents(sample_latents(a, so)[0], sample_latents(b, so)[0], alphas, o.spherical);
+}
+
+Interpolation Temos::interpolate_encoded(const LatentGaussian& a, const LatentGaussian& b, const std::string& name_a,
+                                         const std::string& name_b, const std::vector<double>& alphas,
+                                         const InterpolationOptions& o) {
     if (o.frames < 1 || o.frames > kTemosMaxFrames)
         throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
-    LatentGaussian ga = impl_->endpoint(a), gb = impl_->endpoint(b);
-    std::vector<float> za, zb;
-    if (o.use_mean) {
-        za = ga.mu;
-        zb = gb.mu;
-    } else {
-        // ONE eps for both ends: the same "diverse sample" seen from A and from B.
-        SampleOptions so;
-        so.samples = 1;
-        so.seed = o.seed;
-        so.fact = o.fact;
-        za = sample_latents(ga, so)[0];
-        zb = sample_latents(gb, so)[0];
-    }
-    auto latents = interpolate_latents(za, zb, alphas, o.spherical);
-    auto motions = impl_->to_motions(impl_->decode_normalised(latents, o.frames), o.frames);
-    const std::string name_a = a.is_motion() ? a.motion.label : a.text, name_b = b.is_motion() ? b.motion.label : b.text;
-    for (size_t k = 0; k < motions.size(); ++k) {
-        Motion& m = motions[k];
+    Interpolation out;
+    out.alphas = alphas;
+    out.latents = interpolation_latents(a, b, alphas, o);
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    impl_->set_threads();
+    out.motions = impl_->to_motions(impl_->decode_normalised(out.latents, o.frames), o.frames);
+    for (size_t k = 0; k < out.motions.size(); ++k) {
+        Motion& m = out.motions[k];
         char buf[32];
         std::snprintf(buf, sizeof buf, "alpha %.3g", alphas[k]);
         m.label = buf;
@@ -409,7 +430,15 @@ std::vector<Motion> Temos::interpolate(const LatentEndpoint& a, const LatentEndp
         m.provenance.fact = o.use_mean ? 0.0f : static_cast<float>(o.fact);
         m.provenance.sample_index = static_cast<int>(k);
     }
-    return motions;
+    return out;
+}
+
+Interpolation Temos::interpolate(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& o) {
+    const auto alphas = interpolation_alphas(o.steps);
+    if (o.frames < 1 || o.frames > kTemosMaxFrames)
+        throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
+    const LatentGaussian ga = encode_endpoint(a), gb = encode_endpoint(b);
+    return interpolate_encoded(ga, gb, a.name(), b.name(), alphas, o);
 }
 
 }  // namespace tv

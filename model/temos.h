@@ -24,7 +24,7 @@
 // Basic usage:
 //   auto model = tv::Temos::load("assets/default-model");
 //   tv::GenerateOptions opt;  opt.samples = 3;  opt.frames = tv::duration_frames(4.8, false);
-//   std::vector<tv::Motion> motions = model->generate("a person walks forward", opt);
+//   std::vector<tv::Motion> motions = model->generate("a person walks forward", opt).motions;
 #pragma once
 
 #include <memory>
@@ -98,17 +98,23 @@ struct GenerateOptions : SampleOptions {
     int frames = kTemosDefaultFrames;  // 1..5000 (use duration_frames())
 };
 
-// One end of an interpolation: a prompt, or a motion (encoded with the motion encoder).
+// One end of an interpolation: a sentence, a motion file, or a motion in memory, each encoded with
+// its own encoder (text or motion). The window's endpoint fields and the CLI's --interpolate
+// arguments both become one of these.
 struct LatentEndpoint {
-    std::string text;       // used when motion.frames() == 0
-    Motion motion;
+    std::string text;         // a sentence, or
+    std::string motion_file;  // a motion file (BVH, NPY, KIT CSV), loaded at 12.5 fps, or
+    Motion motion;            // a motion (used when frames() > 0)
     static LatentEndpoint from_text(std::string t) { LatentEndpoint e; e.text = std::move(t); return e; }
+    static LatentEndpoint from_file(std::string path) { LatentEndpoint e; e.motion_file = std::move(path); return e; }
     static LatentEndpoint from_motion(Motion m) { LatentEndpoint e; e.motion = std::move(m); return e; }
-    bool is_motion() const { return motion.frames() > 0; }
+    bool is_motion() const { return motion.frames() > 0 || !motion_file.empty(); }
+    // How provenance names it: the text, the file name (no folders), or the motion's label.
+    std::string name() const;
 };
 
 struct InterpolationOptions {
-    int steps = 5;           // K >= 2 latents, alpha = k / (K - 1)
+    int steps = 5;           // K >= 2 latents, alpha = k / (K - 1) (interpolate() only)
     bool spherical = false;  // slerp instead of lerp
     // true: interpolate the means (mu_A -> mu_B). false: sample both ends with ONE shared eps
     // (z = mu + fact * sigma * eps) and interpolate those, so a diverse sample moves smoothly.
@@ -116,6 +122,24 @@ struct InterpolationOptions {
     long long seed = 0;
     double fact = 1.0;
     int frames = kTemosDefaultFrames;
+    // Everything but `steps` decides the motion at one alpha (the window's memo key).
+    bool operator<(const InterpolationOptions& o) const;
+};
+
+// What one prompt gave: its tokens and distribution, one latent per motion, the motions (labels
+// "#1".."#N", or "mean"; provenance: text, seed, fact, sample index; seed -1 and fact 0 in mean mode).
+struct Generation {
+    EncodedText text;
+    std::vector<std::vector<float>> latents;
+    std::vector<Motion> motions;
+};
+
+// Motions between two encoded ends: the alphas, one latent per alpha, the motions (labels
+// "alpha 0.25"; provenance: "A -> B" by the ends' names, seed and fact, -1 and 0 with use_mean).
+struct Interpolation {
+    std::vector<double> alphas;
+    std::vector<std::vector<float>> latents;
+    std::vector<Motion> motions;
 };
 
 // alpha_k = k / (steps - 1), k = 0..steps-1; InputError unless 2 <= steps <= 1000.
@@ -161,11 +185,21 @@ public:
     // Latents -> motions (features un-normalised, inverse rifke), 12.5 fps, TEMOS frame.
     std::vector<Motion> decode(const std::vector<std::vector<float>>& latents, int frames);
 
-    // Text -> N motions (text encoded once, one decoder pass). Labels "#1".."#N"; provenance
-    // holds the text, seed, fact and sample index (seed -1 and sample 0 in mean mode).
-    std::vector<Motion> generate(const std::string& text, const GenerateOptions& options);
-    // K motions from A to B (texts or motions in any combination), decoded in one batch.
-    std::vector<Motion> interpolate(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& options);
+    // Text -> N motions (text encoded once, one decoder pass).
+    Generation generate(const std::string& text, const GenerateOptions& options);
+    // The text or motion encoder on one interpolation end.
+    LatentGaussian encode_endpoint(const LatentEndpoint& end);
+    // The latents at `alphas` between two encoded ends (means, or both sampled with one eps).
+    std::vector<std::vector<float>> interpolation_latents(const LatentGaussian& a, const LatentGaussian& b,
+                                                          const std::vector<double>& alphas,
+                                                          const InterpolationOptions& options) const;
+    // Those latents decoded in one batch; name_a/name_b are the ends' LatentEndpoint::name().
+    Interpolation interpolate_encoded(const LatentGaussian& a, const LatentGaussian& b, const std::string& name_a,
+                                      const std::string& name_b, const std::vector<double>& alphas,
+                                      const InterpolationOptions& options);
+    // K = options.steps motions from A to B (texts or motions in any combination): both ends
+    // encoded, then interpolate_encoded at interpolation_alphas(K).
+    Interpolation interpolate(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& options);
 
 private:
     struct Impl;

@@ -335,9 +335,9 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         g.frames = T;
         g.seed = o.seed;
         g.samples = N;
-        samples.push_back(model->generate(sentence, g));
+        samples.push_back(model->generate(sentence, g).motions);
         gen1.push_back(samples.back()[0]);
-        held_samples.push_back(model->generate(held_sentence, g));
+        held_samples.push_back(model->generate(held_sentence, g).motions);
         held.push_back(held_samples.back()[0]);
         stat.push_back(static_pose(T));
         motion_path.push_back(model->decode({model->encode_motion(gt.back()).mu}, T)[0]);

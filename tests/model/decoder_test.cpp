@@ -227,7 +227,7 @@ TEST(TemosApi, GeneratesStackableSeededSamples) {
     o.samples = 3;
     o.seed = 4;
     o.frames = 30;
-    auto m = model->generate("a person walks forward", o);
+    auto m = model->generate("a person walks forward", o).motions;
     ASSERT_EQ(m.size(), 3u);
     for (size_t i = 0; i < m.size(); ++i) {
         EXPECT_EQ(m[i].frames(), 30);
@@ -239,15 +239,15 @@ TEST(TemosApi, GeneratesStackableSeededSamples) {
     }
     EXPECT_NE(m[0].joints[40].x, m[1].joints[40].x) << "samples must differ";
     // Same seed, same motions; sample 0 of N equals sample 0 of 1 (rows of one eps matrix).
-    auto again = model->generate("a person walks forward", o);
+    auto again = model->generate("a person walks forward", o).motions;
     EXPECT_EQ(again[2].joints[100].y, m[2].joints[100].y);
     o.samples = 1;
-    auto first = model->generate("a person walks forward", o);
+    auto first = model->generate("a person walks forward", o).motions;
     EXPECT_NEAR(first[0].joints[100].y, m[0].joints[100].y, 1e-3);
     // Mean mode: z = mu, one motion whatever the sample count.
     o.mean = true;
     o.samples = 2;
-    auto mean = model->generate("a person walks forward", o);
+    auto mean = model->generate("a person walks forward", o).motions;
     ASSERT_EQ(mean.size(), 1u);
     EXPECT_EQ(mean[0].provenance.seed, -1);
     auto mu_motion = model->decode({model->encode_text("a person walks forward").latent.mu}, 30);
@@ -269,7 +269,7 @@ TEST(TemosApi, InterpolationEndsAtItsEndpoints) {
     o.use_mean = true;
     auto a = tv::LatentEndpoint::from_text("a person walks");
     auto b = tv::LatentEndpoint::from_text("a person runs");
-    auto path = model->interpolate(a, b, o);
+    auto path = model->interpolate(a, b, o).motions;
     ASSERT_EQ(path.size(), 4u);
     auto ea = model->encode_text("a person walks"), eb = model->encode_text("a person runs");
     auto ends = model->decode({ea.latent.mu, eb.latent.mu}, 20);
@@ -279,7 +279,7 @@ TEST(TemosApi, InterpolationEndsAtItsEndpoints) {
     auto motion_end = tv::LatentEndpoint::from_motion(path[1]);
     o.spherical = true;
     o.use_mean = false;
-    auto mixed = model->interpolate(motion_end, b, o);
+    auto mixed = model->interpolate(motion_end, b, o).motions;
     EXPECT_EQ(mixed.size(), 4u);
     auto g = model->encode_motion(path[1]);
     EXPECT_EQ(g.mu.size(), 16u);

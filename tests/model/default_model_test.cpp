@@ -21,7 +21,7 @@ double mean_travel(Temos& model, const std::string& text) {
     g.seed = 3;
     g.frames = 63;  // 5 s
     double sum = 0;
-    const auto motions = model.generate(text, g);
+    const auto motions = model.generate(text, g).motions;
     for (const auto& m : motions) {
         const auto a = m.at(0, 0), b = m.at(m.frames() - 1, 0);
         sum += std::hypot(b.x - a.x, b.z - a.z);

@@ -175,7 +175,7 @@ TEST_F(Parity, SeededEpsAndDecodedFeatures) {
     go.samples = 3;
     go.seed = 0;
     go.frames = 60;
-    auto motions = model->generate(kTexts[0], go);
+    auto motions = model->generate(kTexts[0], go).motions;
     ASSERT_EQ(motions.size(), 3u);
     tv::FeatureStats stats;
     for (int c = 0; c < 64; ++c) {

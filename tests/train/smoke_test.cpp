@@ -47,7 +47,7 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     GenerateOptions g;
     g.samples = 2;
     g.frames = 40;
-    const auto motions = model->generate("a person walks forward", g);
+    const auto motions = model->generate("a person walks forward", g).motions;
     ASSERT_EQ(motions.size(), 2u);
     for (const auto& m : motions) {
         ASSERT_EQ(m.frames(), 40);

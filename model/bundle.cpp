@@ -82,6 +82,17 @@ public:
         for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
         fail(field, "\"" + s + "\" is not one of " + list);
     }
+    std::vector<std::string> strings(const std::string& field) const {
+        const json& v = get(field);
+        if (!v.is_array()) fail(field, "must be an array of strings");
+        std::vector<std::string> out;
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            if (!v[i].is_string() || v[i].get<std::string>().empty())
+                fail(field + "[" + std::to_string(i) + "]", "must be a non-empty string");
+            out.push_back(v[i].get<std::string>());
+        }
+        return out;
+    }
     std::vector<float> floats(const std::string& field, std::size_t count) const {
         const json& v = get(field);
         if (!v.is_array()) fail(field, "must be an array of numbers");
@@ -205,6 +216,12 @@ BundleConfig parse_bundle_config(const std::string& json_text, const std::string
         if (!(feat.std[i] > 0.0f))
             f.fail("std[" + std::to_string(i) + "]",
                    std::to_string(feat.std[i]) + " must be > 0 (features are divided by it)");
+
+    if (top.has("texts")) {
+        const Fields texts = top.sub("texts");
+        c.texts.reference_sentences = texts.strings("reference_sentences");
+        c.texts.training_words = texts.strings("training_words");
+    }
     return c;
 }
 
@@ -240,6 +257,9 @@ std::string bundle_config_to_json(const BundleConfig& c) {
     root["features"] = {{"kind", c.features.kind}, {"heading_mode", c.features.heading_mode},
                         {"fps", c.features.fps},   {"mean", mean},
                         {"std", std}};
+    if (!c.texts.reference_sentences.empty() || !c.texts.training_words.empty())
+        root["texts"] = {{"reference_sentences", c.texts.reference_sentences},
+                         {"training_words", c.texts.training_words}};
     return root.dump(2) + "\n";
 }
 

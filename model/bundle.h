@@ -27,7 +27,8 @@
 //                       "glove": { "vocab_size": N, "dim": 100 },          (kind "glove")
 //                       "files": { "vocab": "vocab.txt" } },
 //     "features": { "kind": "rifke", "heading_mode": "official_knees_elbows", "fps": 12.5,
-//                   "mean": [64 numbers], "std": [64 numbers] } }
+//                   "mean": [64 numbers], "std": [64 numbers] },
+//     "texts": { "reference_sentences": [strings], "training_words": [strings] } (optional) }
 //
 // Loading checks: config fields (an InputError names "config.json: field 'architecture.num_heads'"),
 // presence of the files, and, through check_tensors(), that the weights are exactly the tensors the
@@ -102,6 +103,15 @@ struct FeatureConfig {
     std::vector<float> std;  // [nfeats], finite and > 0
 };
 
+// What a bundle knows of the sentences it was trained on (optional; written by temos-viz train):
+// one typical sentence per action, which the window places on its latent map and offers as
+// examples, and every word of the training sentences, so that the window can mark a prompt's
+// words that training never used.
+struct TextsConfig {
+    std::vector<std::string> reference_sentences;
+    std::vector<std::string> training_words;
+};
+
 struct BundleConfig {
     int format_version = kBundleFormatVersion;
     ArchitectureConfig architecture;
@@ -112,6 +122,7 @@ struct BundleConfig {
     std::string provenance;
     // Name of the weights file inside the bundle.
     std::string weights_file = "weights.safetensors";
+    TextsConfig texts;  // empty when the bundle does not say (converted official checkpoints)
 };
 
 // config.json <-> BundleConfig. parse throws InputError "<origin>: field 'x.y': ..." for missing,

@@ -1,12 +1,14 @@
 // checkpoint.cpp: bundle and checkpoint files, --init, the training history (see train_torch.h).
 #include "train/train_torch.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
 #include "model/bundle.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
+#include "train/sentences.h"
 
 namespace tv::training {
 
@@ -59,6 +61,24 @@ SafeTensorsWriter weights_writer(net::TemosNetImpl& model, bool float16) {
     return w;
 }
 
+namespace {
+
+// The window's latent map and example list (one training phrasing per action, in the normal style)
+// and its marking of words training never used.
+TextsConfig training_texts() {
+    TextsConfig t;
+    const std::vector<std::string>& styles = known_styles();
+    const std::string style = std::find(styles.begin(), styles.end(), "normal") != styles.end() ? "normal" : styles.front();
+    for (const std::string& content : known_contents()) {
+        const std::vector<std::string> s = all_sentences(content, style, PhrasingSet::kTrain);
+        if (!s.empty()) t.reference_sentences.push_back(s.front());
+    }
+    t.training_words = sentence_vocabulary();
+    return t;
+}
+
+}  // namespace
+
 void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const MotionDataset& ds,
                         const GloveTable& table, const std::string& provenance) {
     fs::create_directories(o.out);
@@ -75,6 +95,7 @@ void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const M
     cfg.features.mean.assign(ds.stats.mean.begin(), ds.stats.mean.end());
     cfg.features.std.assign(ds.stats.std.begin(), ds.stats.std.end());
     cfg.provenance = provenance;
+    cfg.texts = training_texts();
     table.save(o.out);
     write_bundle(o.out, cfg, weights_writer(model, o.float16_weights));
 }

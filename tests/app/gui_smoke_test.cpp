@@ -68,7 +68,10 @@ double coloured_fraction(const Image& im, const PixelRect& r) {
 // made from) and over the weights' bytes: the same weights give the same golden on any machine.
 std::string model_fingerprint(const std::string& dir) {
     nlohmann::json config = nlohmann::json::parse(read_file(dir + "/config.json"));
+    // Not the model: the provenance is prose, and the training sentences are the window's data
+    // (the latent map's grey points), which the golden itself checks.
     config.erase("provenance");
+    config.erase("texts");
     std::uint32_t h = 2166136261u;
     auto add = [&h](const char* data, size_t n) {
         for (size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 16777619u;

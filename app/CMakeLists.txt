@@ -9,14 +9,33 @@ target_include_directories(tv_app_state PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tv_app_state PUBLIC tv_motion tv_model nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_options(tv_app_state PRIVATE -Wall -Wextra)
 
-file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(temos-viz ${APP_SOURCES})
+# The session (app/session/): the model, the worker, the samples, the timeline and the interpolation
+# memo behind the window, as one API with typed requests and results. Plain C++, no ImGui, no GL.
+file(GLOB APP_SESSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp)
+add_library(tv_session STATIC ${APP_SESSION_SOURCES})
+target_include_directories(tv_session PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tv_session PUBLIC tv_app_state tv_model tv_motion)
+target_compile_options(tv_session PRIVATE -Wall -Wextra)
+
+# The command-line front ends (app/*.cpp but main.cpp and gui_main.cpp): headless export and
+# rendering, generation, training and evaluation, the benchmarks. A library so that the tests can
+# call the CLI's own code (tests/app/session_test.cpp compares it with the session).
+file(GLOB APP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM APP_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui_main.cpp)
+add_library(tv_app_cli STATIC ${APP_CLI_SOURCES})
+target_include_directories(tv_app_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tv_app_cli PUBLIC tv_motion tv_model tv_train tv_renderer Threads::Threads)
+target_compile_options(tv_app_cli PRIVATE -Wall -Wextra)
+
+add_executable(temos-viz ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui_main.cpp)
 target_include_directories(temos-viz PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(temos-viz PRIVATE tv_motion tv_model tv_train tv_renderer tv_app_state Threads::Threads)
+target_link_libraries(temos-viz PRIVATE tv_app_cli Threads::Threads)
 target_compile_options(temos-viz PRIVATE -Wall -Wextra)
 
-# The window: GLFW + Dear ImGui. Debian's libimgui-dev ships the core as a static library and the
-# GLFW/OpenGL3 backends only as sources, which are compiled here from where the package puts them.
+# The window: GLFW + Dear ImGui over the session. It does not link the training layer (tv_train),
+# and nothing under app/gui/ includes the CLI's headers. Debian's libimgui-dev ships the core as a
+# static library and the GLFW/OpenGL3 backends only as sources, which are compiled here from where
+# the package puts them.
 if(TEMOS_VIZ_BUILD_GUI)
   find_package(glfw3 REQUIRED)
   set(IMGUI_BACKENDS_DIR /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
@@ -32,11 +51,14 @@ if(TEMOS_VIZ_BUILD_GUI)
   target_link_libraries(tv_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw ${CMAKE_DL_LIBS})
 
   file(GLOB APP_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gui/*.cpp)
-  target_sources(temos-viz PRIVATE ${APP_GUI_SOURCES})
-  target_compile_definitions(temos-viz PRIVATE TEMOS_VIZ_HAVE_GUI=1)
+  add_library(tv_app_gui STATIC ${APP_GUI_SOURCES})
+  target_include_directories(tv_app_gui PUBLIC ${PROJECT_SOURCE_DIR})
   # Xlib for the window's X error handlers (app/gui/glfw_context.cpp).
   find_package(X11 REQUIRED)
-  target_link_libraries(temos-viz PRIVATE tv_imgui_backends tv_glad X11::X11)
+  target_link_libraries(tv_app_gui PUBLIC tv_session tv_renderer tv_imgui_backends tv_glad X11::X11)
+  target_compile_options(tv_app_gui PRIVATE -Wall -Wextra)
+  target_compile_definitions(temos-viz PRIVATE TEMOS_VIZ_HAVE_GUI=1)
+  target_link_libraries(temos-viz PRIVATE tv_app_gui)
 endif()
 
 # cmake --install: the binary in bin/ and the default model in share/temos-viz/, where
@@ -44,3 +66,26 @@ endif()
 install(TARGETS temos-viz RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/default-model DESTINATION share/temos-viz)
 install(FILES ${PROJECT_SOURCE_DIR}/assets/MODEL_CARD.md DESTINATION share/temos-viz)
+
+# The layering the window depends on, checked at configure time: nothing the window links reaches
+# the training layer (the window gets its latent-map sentences from the bundle, not from train/).
+function(tv_collect_links target out)
+  set(seen ${${out}})
+  get_target_property(links ${target} LINK_LIBRARIES)
+  if(links)
+    foreach(lib ${links})
+      if(TARGET ${lib} AND NOT lib IN_LIST seen)
+        list(APPEND seen ${lib})
+        tv_collect_links(${lib} seen)
+      endif()
+    endforeach()
+  endif()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+if(TARGET tv_app_gui)
+  set(gui_links "")
+  tv_collect_links(tv_app_gui gui_links)
+  if("tv_train" IN_LIST gui_links OR "tv_app_cli" IN_LIST gui_links)
+    message(FATAL_ERROR "tv_app_gui links the training layer or the CLI: ${gui_links}")
+  endif()
+endif()

@@ -98,7 +98,8 @@ glm::vec3 palette_color(int index) {
 }
 
 void assign_default_tints(Scene& scene) {
-    const bool several = scene.motions.size() > 1;
+    const bool several =
+        std::count_if(scene.motions.begin(), scene.motions.end(), [](const SceneMotion& m) { return m.visible; }) > 1;
     for (size_t i = 0; i < scene.motions.size(); ++i) {
         scene.motions[i].tint = palette_color(static_cast<int>(i));
         scene.motions[i].tint_strength = several ? 0.55f : 0.0f;

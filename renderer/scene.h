@@ -100,8 +100,9 @@ struct Scene {
     SceneOptions options;
 };
 
-// Default per-motion colours for motion `index` of `count`: no tint for a single motion, a
-// distinct palette tint (strength 0.55) otherwise. Deterministic.
+// The colours of every front end: motion i gets palette_color(i) (the window's sample list shows
+// the same swatch) at strength 0.55 when more than one motion is visible; a single visible motion
+// keeps the paper's chain colours.
 void assign_default_tints(Scene& scene);
 glm::vec3 palette_color(int index);
 

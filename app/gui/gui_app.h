@@ -1,10 +1,11 @@
 // gui_app.h: the temos-viz window: type a sentence, sample diverse motions, compare them, scrub the
 // timeline, interpolate in latent space, explore the latent map, import and export.
 //
-// Started by run_gui (app/gui_main.cpp). The app state lives in app/state/ (plain C++, unit
-// tested); this class owns the window, the renderer and the model, draws the panels with Dear ImGui
-// and sends every model call to the RequestWorker, so the window never waits on the network.
-// Only the worker thread touches the model; only the UI thread touches the state the panels read.
+// Started by run_gui (app/gui_main.cpp). The model, the samples, the timeline and the worker thread
+// are the session's (app/session/session.h, plain C++, unit tested without a window); this class
+// owns the window and the renderer and draws the panels (app/gui/panels.h, one file each) with Dear
+// ImGui. Every model call goes through the session's worker, so the window never waits on the
+// network; only the UI thread touches the state the panels read.
 #pragma once
 
 #include <memory>

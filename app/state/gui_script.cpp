@@ -14,16 +14,41 @@ namespace {
 
 enum class Arg { kNone, kText, kNumber, kOptionalNumber, kTwoNumbers, kWord };
 
-const std::map<std::string, Arg>& commands() {
-    static const std::map<std::string, Arg> k = {
-        {"size", Arg::kTwoNumbers},  {"prompt", Arg::kText},       {"samples", Arg::kNumber},
-        {"seed", Arg::kNumber},      {"fact", Arg::kNumber},       {"duration", Arg::kNumber},
-        {"mean", Arg::kWord},        {"generate", Arg::kNone},     {"wait", Arg::kOptionalNumber},
-        {"frames", Arg::kNumber},    {"frame", Arg::kNumber},      {"play", Arg::kNone},
-        {"pause", Arg::kNone},       {"interp_a", Arg::kText},     {"interp_b", Arg::kText},
-        {"interp_alpha", Arg::kNumber}, {"interp_strip", Arg::kNumber}, {"interp_sweep", Arg::kNumber}, {"layout", Arg::kWord},
-        {"camera", Arg::kWord},      {"dialog", Arg::kWord},      {"import", Arg::kText},     {"export", Arg::kText},     {"snapshot", Arg::kText},     {"interp_a_file", Arg::kText},      {"expect_samples", Arg::kNumber}, {"screenshot", Arg::kText},
-        {"quit", Arg::kNone},
+struct CommandSpec {
+    ScriptOp op;
+    Arg arg;
+};
+
+const std::map<std::string, CommandSpec>& commands() {
+    static const std::map<std::string, CommandSpec> k = {
+        {"size", {ScriptOp::kSize, Arg::kTwoNumbers}},
+        {"prompt", {ScriptOp::kPrompt, Arg::kText}},
+        {"samples", {ScriptOp::kSamples, Arg::kNumber}},
+        {"seed", {ScriptOp::kSeed, Arg::kNumber}},
+        {"fact", {ScriptOp::kFact, Arg::kNumber}},
+        {"duration", {ScriptOp::kDuration, Arg::kNumber}},
+        {"mean", {ScriptOp::kMean, Arg::kWord}},
+        {"generate", {ScriptOp::kGenerate, Arg::kNone}},
+        {"wait", {ScriptOp::kWait, Arg::kOptionalNumber}},
+        {"frames", {ScriptOp::kFrames, Arg::kNumber}},
+        {"frame", {ScriptOp::kFrame, Arg::kNumber}},
+        {"play", {ScriptOp::kPlay, Arg::kNone}},
+        {"pause", {ScriptOp::kPause, Arg::kNone}},
+        {"interp_a", {ScriptOp::kInterpA, Arg::kText}},
+        {"interp_a_file", {ScriptOp::kInterpAFile, Arg::kText}},
+        {"interp_b", {ScriptOp::kInterpB, Arg::kText}},
+        {"interp_alpha", {ScriptOp::kInterpAlpha, Arg::kNumber}},
+        {"interp_strip", {ScriptOp::kInterpStrip, Arg::kNumber}},
+        {"interp_sweep", {ScriptOp::kInterpSweep, Arg::kNumber}},
+        {"import", {ScriptOp::kImport, Arg::kText}},
+        {"export", {ScriptOp::kExport, Arg::kText}},
+        {"snapshot", {ScriptOp::kSnapshot, Arg::kText}},
+        {"layout", {ScriptOp::kLayout, Arg::kWord}},
+        {"camera", {ScriptOp::kCamera, Arg::kWord}},
+        {"dialog", {ScriptOp::kDialog, Arg::kWord}},
+        {"expect_samples", {ScriptOp::kExpectSamples, Arg::kNumber}},
+        {"screenshot", {ScriptOp::kScreenshot, Arg::kText}},
+        {"quit", {ScriptOp::kQuit, Arg::kNone}},
     };
     return k;
 }
@@ -60,7 +85,8 @@ std::vector<GuiScriptCommand> parse_gui_script(const std::string& text, const st
         c.line = line;
         auto it = commands().find(c.name);
         if (it == commands().end()) throw_input_error(path, line, "unknown command '" + c.name + "'");
-        switch (it->second) {
+        c.op = it->second.op;
+        switch (it->second.arg) {
             case Arg::kNone:
                 if (!c.arg.empty()) throw_input_error(path, line, "'" + c.name + "' takes no argument");
                 break;
@@ -88,11 +114,11 @@ std::vector<GuiScriptCommand> parse_gui_script(const std::string& text, const st
                 break;
             }
         }
-        if (c.name == "mean" && c.arg != "on" && c.arg != "off") throw_input_error(path, line, "'mean' takes on|off");
-        if (c.name == "dialog" && c.arg != "import" && c.arg != "export" && c.arg != "snapshot" && c.arg != "model")
+        if (c.op == ScriptOp::kMean && c.arg != "on" && c.arg != "off") throw_input_error(path, line, "'mean' takes on|off");
+        if (c.op == ScriptOp::kDialog && c.arg != "import" && c.arg != "export" && c.arg != "snapshot" && c.arg != "model")
             throw_input_error(path, line, "'dialog' takes import|export|snapshot|model");
-        if (c.name == "layout" && c.arg != "overlay" && c.arg != "row") throw_input_error(path, line, "'layout' takes overlay|row");
-        if (c.name == "camera" && c.arg != "front" && c.arg != "side" && c.arg != "top" && c.arg != "auto" && c.arg != "follow")
+        if (c.op == ScriptOp::kLayout && c.arg != "overlay" && c.arg != "row") throw_input_error(path, line, "'layout' takes overlay|row");
+        if (c.op == ScriptOp::kCamera && c.arg != "front" && c.arg != "side" && c.arg != "top" && c.arg != "auto" && c.arg != "follow")
             throw_input_error(path, line, "'camera' takes front|side|top|auto|follow");
         out.push_back(c);
     }

@@ -28,8 +28,16 @@
 
 namespace tv {
 
+// One per command above; the parser and the runner (app/gui/script_runner.cpp) share it.
+enum class ScriptOp {
+    kSize, kPrompt, kSamples, kSeed, kFact, kDuration, kMean, kGenerate, kWait, kFrames, kFrame, kPlay, kPause,
+    kInterpA, kInterpAFile, kInterpB, kInterpAlpha, kInterpStrip, kInterpSweep, kImport, kExport, kSnapshot,
+    kLayout, kCamera, kDialog, kExpectSamples, kScreenshot, kQuit,
+};
+
 struct GuiScriptCommand {
-    std::string name;
+    ScriptOp op = ScriptOp::kQuit;
+    std::string name;  // as written, for messages
     std::string arg;  // rest of the line, trimmed
     int line = 0;
 };

@@ -3,35 +3,35 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
 #include "app/state/prompt_history.h"
 
 namespace tv {
 
-std::string InterpEndpoint::key() const { return is_file ? "file:" + value : "text:" + normalise_prompt(value); }
-
-bool InterpEndpoint::empty() const { return is_file ? value.empty() : normalise_prompt(value).empty(); }
-
-bool InterpChoice::operator<(const InterpChoice& o) const {
-    return std::make_tuple(static_cast<int>(method), static_cast<int>(latent), fact, seed, frames) <
-           std::make_tuple(static_cast<int>(o.method), static_cast<int>(o.latent), o.fact, o.seed, o.frames);
+std::string endpoint_key(const LatentEndpoint& e) {
+    if (e.motion.frames() > 0) return "motion:" + e.motion.label;
+    if (!e.motion_file.empty()) return "file:" + e.motion_file;
+    return "text:" + normalise_prompt(e.text);
 }
 
-const LatentDistribution* InterpolationCache::find_encoding(const InterpEndpoint& e) const {
-    auto it = encodings_.find(e.key());
+bool endpoint_empty(const LatentEndpoint& e) {
+    return e.motion.frames() == 0 && e.motion_file.empty() && normalise_prompt(e.text).empty();
+}
+
+const LatentGaussian* InterpolationCache::find_encoding(const LatentEndpoint& e) const {
+    auto it = encodings_.find(endpoint_key(e));
     return it == encodings_.end() ? nullptr : &it->second;
 }
 
-void InterpolationCache::store_encoding(const InterpEndpoint& e, LatentDistribution d) { encodings_[e.key()] = std::move(d); }
+void InterpolationCache::store_encoding(const LatentEndpoint& e, LatentGaussian d) { encodings_[endpoint_key(e)] = std::move(d); }
 
-int InterpolationCache::quantise_alpha(float alpha) {
-    return static_cast<int>(std::lround(std::clamp(alpha, 0.0f, 1.0f) * 1000.0f));
+int InterpolationCache::quantise_alpha(double alpha) {
+    return static_cast<int>(std::lround(std::clamp(alpha, 0.0, 1.0) * 1000.0));
 }
 
-const Motion* InterpolationCache::find_decoded(const InterpEndpoint& a, const InterpEndpoint& b, const InterpChoice& c,
-                                               float alpha) {
-    auto it = decoded_.find(DecodedKey{a.key(), b.key(), c, quantise_alpha(alpha)});
+const Motion* InterpolationCache::find_decoded(const LatentEndpoint& a, const LatentEndpoint& b,
+                                               const InterpolationOptions& o, double alpha) {
+    auto it = decoded_.find(DecodedKey{endpoint_key(a), endpoint_key(b), o, quantise_alpha(alpha)});
     if (it == decoded_.end()) {
         ++misses_;
         return nullptr;
@@ -41,9 +41,9 @@ const Motion* InterpolationCache::find_decoded(const InterpEndpoint& a, const In
     return &it->second.first;
 }
 
-void InterpolationCache::store_decoded(const InterpEndpoint& a, const InterpEndpoint& b, const InterpChoice& c,
-                                       float alpha, Motion m) {
-    DecodedKey key{a.key(), b.key(), c, quantise_alpha(alpha)};
+void InterpolationCache::store_decoded(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& o,
+                                       double alpha, Motion m) {
+    DecodedKey key{endpoint_key(a), endpoint_key(b), o, quantise_alpha(alpha)};
     auto it = decoded_.find(key);
     if (it != decoded_.end()) {
         it->second.first = std::move(m);

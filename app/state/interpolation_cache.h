@@ -8,49 +8,36 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 
-#include "app/state/latent_math.h"
 #include "model/temos.h"
 #include "motion/motion.h"
 
 namespace tv {
 
-// One end of an interpolation: a sentence or an imported motion file.
-struct InterpEndpoint {
-    bool is_file = false;
-    std::string value;  // the text, or the file path
-
-    // Cache key: texts compare by their normalised form ("A person walks" == "a person walks ").
-    std::string key() const;
-    bool empty() const;
-};
-
-// Everything besides the endpoints that decides the decoded motion.
-struct InterpChoice {
-    InterpMethod method = InterpMethod::kLinear;
-    InterpLatent latent = InterpLatent::kMean;
-    float fact = 1.0f;
-    long long seed = 0;  // eps of the shared-eps mode
-    int frames = kTemosDefaultFrames;  // decoded length at 12.5 fps, the CLI's default too
-    bool operator<(const InterpChoice& o) const;
-};
+// The memo key of an end: texts by their normalised form ("A person walks" == "a person walks "),
+// files by path, motions in memory by label.
+std::string endpoint_key(const LatentEndpoint& e);
+// True when there is nothing to encode (no text, no file, no motion).
+bool endpoint_empty(const LatentEndpoint& e);
 
 class InterpolationCache {
 public:
     explicit InterpolationCache(size_t max_decoded = 96) : max_decoded_(max_decoded) {}
 
-    // Endpoint encodings, keyed by InterpEndpoint::key(). Encodings depend on the model only, so
+    // Endpoint encodings, keyed by endpoint_key(). Encodings depend on the model only, so
     // they stay valid until clear() (called when the model changes).
-    const LatentDistribution* find_encoding(const InterpEndpoint& e) const;
-    void store_encoding(const InterpEndpoint& e, LatentDistribution d);
+    const LatentGaussian* find_encoding(const LatentEndpoint& e) const;
+    void store_encoding(const LatentEndpoint& e, LatentGaussian d);
     int encodings() const { return static_cast<int>(encodings_.size()); }
 
     // Alpha is quantised to 1/1000 for the memo: finer slider moves than that decode the same motion.
-    static int quantise_alpha(float alpha);
+    // Everything of the options but `steps` is part of the key (InterpolationOptions::operator<).
+    static int quantise_alpha(double alpha);
 
-    const Motion* find_decoded(const InterpEndpoint& a, const InterpEndpoint& b, const InterpChoice& c, float alpha);
-    void store_decoded(const InterpEndpoint& a, const InterpEndpoint& b, const InterpChoice& c, float alpha, Motion m);
+    const Motion* find_decoded(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& o, double alpha);
+    void store_decoded(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& o, double alpha, Motion m);
     int decoded() const { return static_cast<int>(decoded_.size()); }
 
     int hits() const { return hits_; }
@@ -58,8 +45,8 @@ public:
     void clear();
 
 private:
-    using DecodedKey = std::tuple<std::string, std::string, InterpChoice, int>;
-    std::map<std::string, LatentDistribution> encodings_;
+    using DecodedKey = std::tuple<std::string, std::string, InterpolationOptions, int>;
+    std::map<std::string, LatentGaussian> encodings_;
     // LRU over decoded motions: the list holds keys most recent first, the map points into it.
     std::list<DecodedKey> order_;
     std::map<DecodedKey, std::pair<Motion, std::list<DecodedKey>::iterator>> decoded_;

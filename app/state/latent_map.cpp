@@ -1,7 +1,5 @@
-// latent_math.cpp: see latent_math.h.
-#include "app/state/latent_math.h"
-
-#include "model/latent_interpolation.h"
+// latent_map.cpp: see latent_map.h.
+#include "app/state/latent_map.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,55 +9,12 @@ namespace tv {
 
 namespace {
 
-double dot(const Latent& a, const Latent& b) {
-    double s = 0;
-    for (size_t i = 0; i < a.size(); ++i) s += static_cast<double>(a[i]) * b[i];
-    return s;
-}
-
 void check_same_size(const Latent& a, const Latent& b) {
     if (a.size() != b.size())
         throw std::invalid_argument("latent sizes differ: " + std::to_string(a.size()) + " vs " + std::to_string(b.size()));
 }
 
-std::uint64_t splitmix64(std::uint64_t& state) {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
 }  // namespace
-
-Latent sample_latent(const LatentDistribution& d, const Latent& eps, float fact) {
-    Latent z = d.mu;
-    if (eps.empty() || d.sigma.empty()) return z;
-    check_same_size(d.mu, eps);
-    check_same_size(d.mu, d.sigma);
-    for (size_t i = 0; i < z.size(); ++i) z[i] += fact * d.sigma[i] * eps[i];
-    return z;
-}
-
-Latent interpolate_between(const LatentDistribution& a, const LatentDistribution& b, float alpha, InterpMethod method,
-                           InterpLatent mode, const Latent& eps, float fact) {
-    const Latent za = mode == InterpLatent::kMean ? a.mu : sample_latent(a, eps, fact);
-    const Latent zb = mode == InterpLatent::kMean ? b.mu : sample_latent(b, eps, fact);
-    return interpolate_latent(za, zb, alpha, method == InterpMethod::kSpherical);
-}
-
-Latent standard_normal(std::uint64_t seed, int dim) {
-    std::uint64_t state = seed;
-    Latent out(static_cast<size_t>(std::max(dim, 0)));
-    for (size_t i = 0; i < out.size(); i += 2) {
-        // 53-bit uniforms in (0, 1]; u1 > 0 keeps the log finite.
-        const double u1 = (static_cast<double>(splitmix64(state) >> 11) + 1.0) / 9007199254740992.0;
-        const double u2 = static_cast<double>(splitmix64(state) >> 11) / 9007199254740992.0;
-        const double r = std::sqrt(-2.0 * std::log(u1));
-        out[i] = static_cast<float>(r * std::cos(2.0 * M_PI * u2));
-        if (i + 1 < out.size()) out[i + 1] = static_cast<float>(r * std::sin(2.0 * M_PI * u2));
-    }
-    return out;
-}
 
 Pca2 fit_pca2(const std::vector<Latent>& points) {
     Pca2 pca;

@@ -1,39 +1,14 @@
-// latent_math.h: the vector maths of the latent-space tools (interpolation, sampling with a shared
-// eps, the PCA of the latent map), on plain float vectors so it is testable without the model.
-//
-// The model layer encodes texts and motions into distributions N(mu, sigma^2) of dimension 256 and
-// decodes latents; the GUI does the cheap maths between those two calls here, which is what lets the
-// interpolation slider re-decode live without re-encoding anything.
+// latent_map.h: the 2D map of the latent space: a principal-component projection of the latents on
+// screen (samples, imported motions, reference sentences, interpolation ends), on plain float
+// vectors so it is testable without the model. Clicking the map decodes the latent under the mouse,
+// which unproject_pca2 gives.
 #pragma once
 
-#include <cstdint>
 #include <vector>
 
 namespace tv {
 
 using Latent = std::vector<float>;
-
-// What an encoder returns for one text or motion.
-struct LatentDistribution {
-    Latent mu;
-    Latent sigma;  // empty: treated as zeros (a point, e.g. a latent picked on the map)
-};
-
-enum class InterpMethod { kLinear, kSpherical };
-// kMean interpolates mu; kSharedEps interpolates mu + fact*sigma*eps with one eps for both ends, so
-// a diverse sample moves smoothly from A to B instead of jumping between unrelated draws.
-enum class InterpLatent { kMean, kSharedEps };
-
-// mu + fact * sigma * eps (eps may be empty: then mu).
-Latent sample_latent(const LatentDistribution& d, const Latent& eps, float fact);
-// The latent between two endpoint distributions under the given choices (the interpolation itself
-// is the model's, model/latent_interpolation.h, so the slider and `temos-viz --interpolate` agree).
-Latent interpolate_between(const LatentDistribution& a, const LatentDistribution& b, float alpha, InterpMethod method,
-                           InterpLatent mode, const Latent& eps, float fact);
-
-// Deterministic standard-normal vector for a seed (splitmix64 + Box-Muller), identical on every
-// platform, unlike std::normal_distribution whose algorithm is left to the library.
-Latent standard_normal(std::uint64_t seed, int dim);
 
 // A 2D principal-component projection fitted on a set of latents.
 struct Pca2 {

@@ -35,7 +35,7 @@ RequestWorker::~RequestWorker() {
     thread_.join();
 }
 
-std::uint64_t RequestWorker::submit(const std::string& lane, const std::string& label, JobFn job) {
+std::uint64_t RequestWorker::submit(Lane lane, const std::string& label, JobFn job) {
     std::uint64_t id;
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -89,14 +89,14 @@ bool RequestWorker::wait_idle(double timeout_seconds) const {
     return cv_.wait_for(lock, std::chrono::duration<double>(timeout_seconds), [&] { return !running_ && queue_.empty(); });
 }
 
-std::uint64_t RequestWorker::latest(const std::string& lane) const {
+std::uint64_t RequestWorker::latest(Lane lane) const {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [l, newest] : latest_)
         if (l == lane) return newest;
     return 0;
 }
 
-bool RequestWorker::is_superseded(std::uint64_t id, const std::string& lane) const {
+bool RequestWorker::is_superseded(std::uint64_t id, Lane lane) const {
     std::lock_guard<std::mutex> lock(mutex_);
     if (stopping_) return true;
     for (const auto& [l, newest] : latest_)

@@ -1,7 +1,7 @@
 // request_worker.h: the one background thread that runs model work (loading, generation, encoding,
 // decoding) so the window never waits on it.
 //
-// Requests belong to a lane ("model", "generate", "interp", ...). Within a lane a newer request
+// Requests belong to a lane (Lane below: model loading, generation, interpolation, ...). Within a lane a newer request
 // supersedes an older one: a request still queued is dropped unrun, and one already running is told
 // through JobContext::superseded() (long jobs check it between steps) and its result is discarded.
 // Lanes do not supersede each other, so dragging the interpolation slider never cancels a generation.
@@ -25,6 +25,9 @@
 
 namespace tv {
 
+// The kinds of request; one of each kind is worth running at a time.
+enum class Lane { kModel, kGenerate, kTokens, kInterpolation, kLatent, kImport, kExport };
+
 class JobContext {
 public:
     // True once a newer request of the same lane arrived, or the worker is shutting down.
@@ -36,7 +39,7 @@ private:
     friend class RequestWorker;
     class RequestWorker* worker_ = nullptr;
     std::uint64_t id_ = 0;
-    std::string lane_;
+    Lane lane_ = Lane::kModel;
 };
 
 using ApplyFn = std::function<void()>;
@@ -44,7 +47,7 @@ using JobFn = std::function<ApplyFn(const JobContext&)>;
 
 struct Completion {
     std::uint64_t id = 0;
-    std::string lane;
+    Lane lane = Lane::kModel;
     std::string label;
     ApplyFn apply;          // null when the job failed
     std::string error;      // the exception's message when it failed
@@ -53,7 +56,7 @@ struct Completion {
 
 struct WorkerStatus {
     bool busy = false;
-    std::string lane;
+    Lane lane = Lane::kModel;  // meaningful while busy
     std::string label;   // what is running ("generating 3 samples")
     std::string status;  // last set_progress text
     float progress = -1.0f;  // -1: indeterminate
@@ -69,7 +72,7 @@ public:
     RequestWorker& operator=(const RequestWorker&) = delete;
 
     // Queues a job; supersedes queued and running jobs of the same lane. Returns the request id.
-    std::uint64_t submit(const std::string& lane, const std::string& label, JobFn job);
+    std::uint64_t submit(Lane lane, const std::string& label, JobFn job);
 
     // Finished, non-superseded jobs since the last call, oldest first. UI thread.
     std::vector<Completion> take_completed();
@@ -80,24 +83,25 @@ public:
     // Blocks until idle() or the timeout; true when idle. For scripts and tests.
     bool wait_idle(double timeout_seconds) const;
     // The newest request id of a lane (0 when none).
-    std::uint64_t latest(const std::string& lane) const;
+    std::uint64_t latest(Lane lane) const;
     int superseded_count() const { return superseded_count_.load(); }
 
 private:
     friend class JobContext;
     struct Job {
         std::uint64_t id;
-        std::string lane, label;
+        Lane lane;
+        std::string label;
         JobFn fn;
     };
     void run();
-    bool is_superseded(std::uint64_t id, const std::string& lane) const;
+    bool is_superseded(std::uint64_t id, Lane lane) const;
 
     mutable std::mutex mutex_;
     mutable std::condition_variable cv_;
     std::deque<Job> queue_;
     std::vector<Completion> done_;
-    std::vector<std::pair<std::string, std::uint64_t>> latest_;  // lane -> newest id
+    std::vector<std::pair<Lane, std::uint64_t>> latest_;  // lane -> newest id
     std::uint64_t next_id_ = 1;
     bool stopping_ = false;
     bool running_ = false;

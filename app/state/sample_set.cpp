@@ -2,7 +2,6 @@
 #include "app/state/sample_set.h"
 
 #include <algorithm>
-#include <array>
 
 namespace tv {
 
@@ -16,19 +15,9 @@ const char* sample_origin_name(SampleOrigin origin) {
     return "?";
 }
 
-glm::vec3 sample_palette_colour(int k) {
-    // Tableau-like hues, darkened a little so the renderer's shading keeps them distinct on the
-    // light grey floor; the first entries differ most, as most sessions show 1..5 samples.
-    static const std::array<glm::vec3, 12> kPalette = {{
-        {0.12f, 0.47f, 0.71f}, {1.00f, 0.50f, 0.05f}, {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
-        {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
-        {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}, {0.35f, 0.20f, 0.55f}, {0.00f, 0.45f, 0.35f},
-    }};
-    return kPalette[static_cast<size_t>(((k % 12) + 12) % 12)];
-}
-
 void SampleSet::replace(SampleOrigin origin, std::vector<Motion> motions, std::vector<std::vector<float>> latents,
                         std::vector<long long> seeds) {
+    ++version_;
     // Replaced samples go where the first old one of that origin was, so the list order (and with it
     // the colours) stays stable while the user iterates on a prompt.
     auto first = std::find_if(samples_.begin(), samples_.end(), [&](const Sample& s) { return s.origin == origin; });
@@ -48,10 +37,10 @@ void SampleSet::replace(SampleOrigin origin, std::vector<Motion> motions, std::v
     }
     samples_.insert(samples_.begin() + static_cast<std::ptrdiff_t>(insert_at), std::make_move_iterator(fresh.begin()),
                     std::make_move_iterator(fresh.end()));
-    recolour();
 }
 
 int SampleSet::add(SampleOrigin origin, Motion motion, std::vector<float> latent, long long seed) {
+    ++version_;
     Sample s;
     s.motion = std::move(motion);
     s.latent = std::move(latent);
@@ -59,14 +48,13 @@ int SampleSet::add(SampleOrigin origin, Motion motion, std::vector<float> latent
     s.seed = seed;
     s.id = next_id_++;
     samples_.push_back(std::move(s));
-    recolour();
     return size() - 1;
 }
 
 void SampleSet::remove(int index) {
+    ++version_;
     if (index < 0 || index >= size()) return;
     samples_.erase(samples_.begin() + index);
-    recolour();
 }
 
 int SampleSet::count(SampleOrigin origin) const {
@@ -95,15 +83,11 @@ int SampleSet::max_visible_frames() const {
 }
 
 void SampleSet::toggle_solo(int index) {
+    ++version_;
     if (index < 0 || index >= size()) return;
     const std::vector<int> vis = visible_indices();
     const bool already_solo = vis.size() == 1 && vis[0] == index;
     for (int i = 0; i < size(); ++i) samples_[static_cast<size_t>(i)].visible = already_solo || i == index;
-}
-
-void SampleSet::recolour() {
-    // Colour follows list position, so sample 1 is always the same blue whatever came before it.
-    for (int i = 0; i < size(); ++i) samples_[static_cast<size_t>(i)].colour = sample_palette_colour(i);
 }
 
 }  // namespace tv

@@ -1,5 +1,5 @@
-// sample_set.h: the motions on screen and what the user chose about each one (colour, visibility,
-// selection for export), independent of how they are drawn.
+// sample_set.h: the motions on screen and what the user chose about each one (visibility,
+// selection for export; sample i is drawn in the renderer's palette_color(i)), independent of how they are drawn.
 //
 // Generated samples of the current prompt, the interpolation result (a single pose or a strip of K),
 // points decoded from the latent map and imported files live in one list, so the viewport, timeline,
@@ -9,8 +9,6 @@
 
 #include <string>
 #include <vector>
-
-#include <glm/vec3.hpp>
 
 #include "motion/motion.h"
 
@@ -24,15 +22,11 @@ struct Sample {
     Motion motion;
     std::vector<float> latent;  // the z that was decoded (empty for imported files not yet encoded)
     SampleOrigin origin = SampleOrigin::kGenerated;
-    glm::vec3 colour{0.5f};
     bool visible = true;
     bool selected = true;  // export and snapshot take the selected samples
     long long seed = -1;   // -1: not sampled (mean latent, imported)
     int id = 0;            // stable over edits of the list, for UI widget ids
 };
-
-// The colour of sample k: a palette of well-separated hues that read on a light background.
-glm::vec3 sample_palette_colour(int k);
 
 class SampleSet {
 public:
@@ -43,7 +37,14 @@ public:
     // Appends one sample; returns its index.
     int add(SampleOrigin origin, Motion motion, std::vector<float> latent = {}, long long seed = -1);
     void remove(int index);
-    void clear() { samples_.clear(); }
+    void clear() {
+        samples_.clear();
+        ++version_;
+    }
+    // Bumped by every change of the list or of a sample's motion or visibility, so the viewport
+    // knows when to rebuild its scene. Edits through operator[] must call touch().
+    int version() const { return version_; }
+    void touch() { ++version_; }
 
     int size() const { return static_cast<int>(samples_.size()); }
     bool empty() const { return samples_.empty(); }
@@ -62,10 +63,9 @@ public:
     void toggle_solo(int index);
 
 private:
-    void recolour();
-
     std::vector<Sample> samples_;
     int next_id_ = 1;
+    int version_ = 0;
 };
 
 }  // namespace tv

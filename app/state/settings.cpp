@@ -51,8 +51,8 @@ std::string settings_to_json(const GuiSettings& s) {
     j["interp_b"] = s.interp_b;
     j["interp_a_file"] = s.interp_a_file;
     j["interp_b_file"] = s.interp_b_file;
-    j["interp_spherical"] = s.interp_method == InterpMethod::kSpherical;
-    j["interp_shared_eps"] = s.interp_latent == InterpLatent::kSharedEps;
+    j["interp_spherical"] = s.interp_spherical;
+    j["interp_shared_eps"] = s.interp_shared_eps;
     j["strip_steps"] = s.strip_steps;
     j["last_dir"] = s.last_dir;
     j["model_dir"] = s.model_dir;
@@ -86,11 +86,8 @@ GuiSettings settings_from_json(const std::string& text, std::string* error) {
     read(j, "interp_b", s.interp_b);
     read(j, "interp_a_file", s.interp_a_file);
     read(j, "interp_b_file", s.interp_b_file);
-    bool spherical = false, shared = false;
-    read(j, "interp_spherical", spherical);
-    read(j, "interp_shared_eps", shared);
-    s.interp_method = spherical ? InterpMethod::kSpherical : InterpMethod::kLinear;
-    s.interp_latent = shared ? InterpLatent::kSharedEps : InterpLatent::kMean;
+    read(j, "interp_spherical", s.interp_spherical);
+    read(j, "interp_shared_eps", s.interp_shared_eps);
     read(j, "strip_steps", s.strip_steps);
     read(j, "last_dir", s.last_dir);
     read(j, "model_dir", s.model_dir);

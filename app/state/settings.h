@@ -8,7 +8,6 @@
 
 #include <string>
 
-#include "app/state/latent_math.h"
 #include "app/state/prompt_history.h"
 
 namespace tv {
@@ -26,8 +25,8 @@ struct GuiSettings {
     std::string interp_b = "a person jumps";
     bool interp_a_file = false;
     bool interp_b_file = false;
-    InterpMethod interp_method = InterpMethod::kLinear;
-    InterpLatent interp_latent = InterpLatent::kMean;
+    bool interp_spherical = false;   // slerp instead of lerp
+    bool interp_shared_eps = false;  // both ends sampled with one eps (else their means)
     int strip_steps = 5;
     std::string last_dir;         // file dialog's starting folder
     std::string model_dir;        // last model chosen in the window (empty: the default model)

@@ -41,19 +41,16 @@ TEST(SampleSet, ReplacementStaysWhereTheOldSamplesWere) {
     s.add(SampleOrigin::kImported, motion_of(10, "file"));
     s.replace(SampleOrigin::kGenerated, {motion_of(10, "n1")});
     ASSERT_EQ(s.size(), 2);
-    EXPECT_EQ(s[0].motion.label, "n1");  // first slot keeps its colour
-    EXPECT_EQ(s[0].colour, sample_palette_colour(0));
+    EXPECT_EQ(s[0].motion.label, "n1");  // first slot: it keeps its colour (the palette is by index)
 }
 
-TEST(SampleSet, IdsAreUniqueAndColoursDistinct) {
+TEST(SampleSet, IdsAreUnique) {
     SampleSet s;
     std::vector<Motion> m;
     for (int i = 0; i < 16; ++i) m.push_back(motion_of(5, "x"));
     s.replace(SampleOrigin::kGenerated, m);
     for (int i = 0; i < s.size(); ++i)
         for (int j = i + 1; j < s.size(); ++j) EXPECT_NE(s[i].id, s[j].id);
-    for (int i = 0; i < 12; ++i)
-        for (int j = i + 1; j < 12; ++j) EXPECT_NE(sample_palette_colour(i), sample_palette_colour(j));
 }
 
 TEST(SampleSet, VisibilitySelectionSoloAndLength) {
@@ -111,8 +108,8 @@ TEST(Settings, RoundTripThroughTheConfigFolder) {
     s.request = {"a person waves", 5.6, 7, 1234, 0.8f, true};
     s.layout_row = true;
     s.speed = 0.5f;
-    s.interp_method = InterpMethod::kSpherical;
-    s.interp_latent = InterpLatent::kSharedEps;
+    s.interp_spherical = true;
+    s.interp_shared_eps = true;
     s.interp_b_file = true;
     s.interp_b = "/tmp/x.bvh";
     s.history.push(s.request);
@@ -125,8 +122,8 @@ TEST(Settings, RoundTripThroughTheConfigFolder) {
     EXPECT_EQ(back.request, s.request);
     EXPECT_TRUE(back.layout_row);
     EXPECT_FLOAT_EQ(back.speed, 0.5f);
-    EXPECT_EQ(back.interp_method, InterpMethod::kSpherical);
-    EXPECT_EQ(back.interp_latent, InterpLatent::kSharedEps);
+    EXPECT_TRUE(back.interp_spherical);
+    EXPECT_TRUE(back.interp_shared_eps);
     EXPECT_TRUE(back.interp_b_file);
     EXPECT_EQ(back.interp_b, "/tmp/x.bvh");
     EXPECT_EQ(back.history.size(), 1);

@@ -26,7 +26,7 @@ TEST(RequestWorker, RunsOffThreadAndAppliesOnTheCaller) {
     const auto ui = std::this_thread::get_id();
     std::thread::id job_thread;
     int applied = 0;
-    w.submit("generate", "one", [&](const JobContext&) -> ApplyFn {
+    w.submit(Lane::kGenerate, "one", [&](const JobContext&) -> ApplyFn {
         job_thread = std::this_thread::get_id();
         return [&] { ++applied; };
     });
@@ -43,18 +43,18 @@ TEST(RequestWorker, NewerRequestSupersedesQueuedAndRunningOnesOfItsLane) {
     RequestWorker w;
     std::atomic<bool> release{false}, saw_superseded{false};
     std::atomic<int> ran{0};
-    w.submit("generate", "slow", [&](const JobContext& ctx) -> ApplyFn {
+    w.submit(Lane::kGenerate, "slow", [&](const JobContext& ctx) -> ApplyFn {
         ++ran;
         while (!release) std::this_thread::sleep_for(1ms);
         saw_superseded = ctx.superseded();
         return [] {};
     });
     while (!w.status().busy) std::this_thread::sleep_for(1ms);
-    w.submit("generate", "queued, then superseded", [&](const JobContext&) -> ApplyFn {
+    w.submit(Lane::kGenerate, "queued, then superseded", [&](const JobContext&) -> ApplyFn {
         ++ran;
         return [] {};
     });
-    const std::uint64_t newest = w.submit("generate", "newest", [&](const JobContext&) -> ApplyFn {
+    const std::uint64_t newest = w.submit(Lane::kGenerate, "newest", [&](const JobContext&) -> ApplyFn {
         ++ran;
         return [] {};
     });
@@ -66,33 +66,33 @@ TEST(RequestWorker, NewerRequestSupersedesQueuedAndRunningOnesOfItsLane) {
     EXPECT_TRUE(saw_superseded);  // the running job could have stopped early
     EXPECT_EQ(ran, 2);            // the queued one never ran
     EXPECT_EQ(w.superseded_count(), 2);
-    EXPECT_EQ(w.latest("generate"), newest);
+    EXPECT_EQ(w.latest(Lane::kGenerate), newest);
 }
 
 TEST(RequestWorker, LanesDoNotSupersedeEachOther) {
     RequestWorker w;
     std::atomic<bool> release{false};
-    w.submit("generate", "gen", [&](const JobContext&) -> ApplyFn {
+    w.submit(Lane::kGenerate, "gen", [&](const JobContext&) -> ApplyFn {
         while (!release) std::this_thread::sleep_for(1ms);
         return [] {};
     });
-    w.submit("interp", "alpha 0.5", [](const JobContext&) -> ApplyFn { return [] {}; });
+    w.submit(Lane::kInterpolation, "alpha 0.5", [](const JobContext&) -> ApplyFn { return [] {}; });
     release = true;
     auto done = drain(w);
     ASSERT_EQ(done.size(), 2u);
-    EXPECT_EQ(done[0].lane, "generate");  // submission order
-    EXPECT_EQ(done[1].lane, "interp");
+    EXPECT_EQ(done[0].lane, Lane::kGenerate);  // submission order
+    EXPECT_EQ(done[1].lane, Lane::kInterpolation);
 }
 
 TEST(RequestWorker, ErrorsArriveAsMessages) {
     RequestWorker w;
-    w.submit("model", "load", [](const JobContext&) -> ApplyFn { throw std::runtime_error("bundle: tensor 'x' missing"); });
+    w.submit(Lane::kModel, "load", [](const JobContext&) -> ApplyFn { throw std::runtime_error("bundle: tensor 'x' missing"); });
     auto done = drain(w);
     ASSERT_EQ(done.size(), 1u);
     EXPECT_FALSE(done[0].apply);
     EXPECT_EQ(done[0].error, "bundle: tensor 'x' missing");
     // The worker keeps working after a failure.
-    w.submit("model", "load again", [](const JobContext&) -> ApplyFn { return [] {}; });
+    w.submit(Lane::kModel, "load again", [](const JobContext&) -> ApplyFn { return [] {}; });
     done = drain(w);
     ASSERT_EQ(done.size(), 1u);
     EXPECT_TRUE(done[0].error.empty());
@@ -101,7 +101,7 @@ TEST(RequestWorker, ErrorsArriveAsMessages) {
 TEST(RequestWorker, ReportsProgressWhileBusy) {
     RequestWorker w;
     std::atomic<bool> release{false}, reported{false};
-    w.submit("generate", "gen 3", [&](const JobContext& ctx) -> ApplyFn {
+    w.submit(Lane::kGenerate, "gen 3", [&](const JobContext& ctx) -> ApplyFn {
         ctx.set_progress(0.5f, "decoding");
         reported = true;
         while (!release) std::this_thread::sleep_for(1ms);
@@ -123,13 +123,13 @@ TEST(RequestWorker, DestructionWithQueuedWorkDoesNotRunIt) {
     std::atomic<int> ran{0};
     {
         RequestWorker w;
-        w.submit("a", "slow", [&](const JobContext& ctx) -> ApplyFn {
+        w.submit(Lane::kGenerate, "slow", [&](const JobContext& ctx) -> ApplyFn {
             ++ran;
             for (int i = 0; i < 200 && !ctx.superseded(); ++i) std::this_thread::sleep_for(1ms);
             return [] {};
         });
         while (!w.status().busy) std::this_thread::sleep_for(1ms);
-        w.submit("b", "never", [&](const JobContext&) -> ApplyFn {
+        w.submit(Lane::kInterpolation, "never", [&](const JobContext&) -> ApplyFn {
             ++ran;
             return [] {};
         });

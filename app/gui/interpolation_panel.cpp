@@ -1,0 +1,131 @@
+// interpolation_panel.cpp: interpolation in latent space (see panels.h): two ends (each a sentence
+// or a motion file), the alpha slider decoded live, linear or spherical paths between the means or
+// between samples with one shared eps, and a strip of K alphas decoded in one batch.
+#include <filesystem>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "app/gui/panels.h"
+#include "motion/error.h"
+#include "motion/format.h"
+
+namespace tv {
+namespace {
+
+const std::vector<std::string> kMotionFileTypes = {".bvh", ".npy", "_fke.csv"};
+
+// Everything besides the ends that decides the motion; seed, fact and duration come from the
+// prompt panel. InputError for a duration out of range.
+InterpolationOptions interpolation_options(const GuiState& s) {
+    InterpolationOptions o;
+    o.spherical = s.interp.spherical;
+    o.use_mean = !s.interp.shared_eps;
+    o.seed = s.prompt.seed;
+    o.fact = s.prompt.fact;
+    o.frames = duration_frames(s.prompt.duration_seconds, false, "duration");
+    return o;
+}
+
+bool interpolation_ready(GuiState& s) {
+    if (endpoint_empty(s.interp.a.endpoint()) || endpoint_empty(s.interp.b.endpoint())) {
+        s.interp.status = "give both ends (a sentence or a motion file)";
+        return false;
+    }
+    if (!s.session.has_model_or_loading()) {
+        s.interp.status = "no model loaded";
+        return false;
+    }
+    return true;
+}
+
+void request(GuiState& s, std::vector<double> alphas) {
+    InterpolateRequest r;
+    r.a = s.interp.a.endpoint();
+    r.b = s.interp.b.endpoint();
+    r.alphas = std::move(alphas);
+    try {
+        r.options = interpolation_options(s);
+    } catch (const InputError& e) {
+        s.interp.status = e.what();
+        return;
+    }
+    s.session.interpolate(r);
+}
+
+void draw_endpoint(GuiState& s, const char* name, EndpointField& e, const char* purpose) {
+    ImGui::PushID(name);
+    ImGui::AlignTextToFramePadding();
+    ImGui::Text("%s", name);
+    ImGui::SameLine(24);
+    if (e.is_file) {
+        ImGui::SetNextItemWidth(-76);
+        std::string shown = std::filesystem::path(e.value).filename().string();
+        ImGui::InputText("##file", &shown, ImGuiInputTextFlags_ReadOnly);
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", e.value.c_str());
+        ImGui::SameLine(0, 3);
+        if (ImGui::Button("...", ImVec2(26, 0)))
+            s.dialog.open_file(purpose, "Interpolation end: a motion file", s.settings.last_dir, kMotionFileTypes);
+    } else {
+        ImGui::SetNextItemWidth(-46);
+        if (ImGui::InputTextWithHint("##text", "a sentence", &e.value, ImGuiInputTextFlags_EnterReturnsTrue)) interpolate_at_alpha(s);
+    }
+    ImGui::SameLine(0, 3);
+    if (ImGui::Button(e.is_file ? "text" : "file", ImVec2(40, 0))) {
+        e.is_file = !e.is_file;
+        e.value.clear();
+        if (e.is_file) s.dialog.open_file(purpose, "Interpolation end: a motion file", s.settings.last_dir, kMotionFileTypes);
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip(e.is_file ? "use a sentence instead" : "use a motion file instead");
+    ImGui::PopID();
+}
+
+}  // namespace
+
+void interpolate_at_alpha(GuiState& s) {
+    if (!interpolation_ready(s)) return;
+    s.interp.requested_alpha = s.interp.alpha;
+    request(s, {static_cast<double>(s.interp.alpha)});
+}
+
+void interpolate_strip(GuiState& s) {
+    if (!interpolation_ready(s)) return;
+    request(s, interpolation_alphas(s.interp.strip_steps));
+}
+
+void draw_interpolation_panel(GuiState& s) {
+    InterpolationForm& f = s.interp;
+    draw_endpoint(s, "A", f.a, "interp_a");
+    draw_endpoint(s, "B", f.b, "interp_b");
+    ImGui::Spacing();
+    ImGui::SetNextItemWidth(-1);
+    if (ImGui::SliderFloat("##alpha", &f.alpha, 0.0f, 1.0f, "alpha %.2f", ImGuiSliderFlags_AlwaysClamp)) interpolate_at_alpha(s);
+    int method = f.spherical;
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextDisabled("Path");
+    ImGui::SameLine(60);
+    ImGui::RadioButton("linear", &method, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("spherical", &method, 1);
+    int latent = f.shared_eps;
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextDisabled("Latent");
+    ImGui::SameLine(60);
+    ImGui::RadioButton("mean", &latent, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("shared eps", &latent, 1);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("both ends sampled with ONE eps (seed and fact of the prompt panel)");
+    if ((method == 1) != f.spherical || (latent == 1) != f.shared_eps) {
+        f.spherical = method == 1;
+        f.shared_eps = latent == 1;
+        interpolate_at_alpha(s);
+    }
+    ImGui::SetNextItemWidth(110);
+    ImGui::SliderInt("##k", &f.strip_steps, 2, 16, "%d steps");
+    ImGui::SameLine();
+    if (ImGui::Button("Decode strip", ImVec2(-1, 0))) interpolate_strip(s);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("K evenly spaced alphas decoded in one batch, laid out in a row");
+    if (!f.status.empty()) ImGui::TextDisabled("%s", f.status.c_str());
+}
+
+}  // namespace tv

@@ -80,18 +80,6 @@ double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// LibTorch takes every activation, gradient and dropout mask from malloc and frees it within the
-// step. glibc serves such multi-megabyte blocks with mmap (or trims the heap top after the free),
-// so every step faults the same pages back in: measured 19k extra page faults per step at
-// --layers 2 --latent 128 --ff 512, which made the step 0.59 s against 0.35 s in PyTorch eager
-// (whose allocation history happens to raise glibc's adaptive thresholds). The sizes repeat every
-// step, so training keeps freed blocks in the heap for reuse: blocks up to 32 MB (the largest
-// threshold glibc accepts) come from the heap, and the heap is trimmed only past 1 GB free.
-void keep_freed_blocks_for_reuse() {
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
-
 std::string format_duration(double s) {
     if (!std::isfinite(s) || s < 0) return "--:--";
     const long long t = static_cast<long long>(s + 0.5);
@@ -101,18 +89,6 @@ std::string format_duration(double s) {
     else
         std::snprintf(buf, sizeof buf, "%02lld:%02lld", t / 60, t % 60);
     return buf;
-}
-
-TemosArch make_arch(const TrainOptions& o) {
-    TemosArch a;
-    a.latent_dim = o.arch.latent;
-    a.ff_size = o.arch.ff;
-    a.num_layers = o.arch.layers;
-    a.num_heads = o.arch.heads;
-    a.dropout = o.dropout;
-    a.text_kind = "glove";
-    a.text_width = kGloveDim;
-    return a;
 }
 
 void check_options(const TrainOptions& o) {
@@ -398,6 +374,34 @@ std::string world_label(int world) { return world == 1 ? "1 rank" : std::to_stri
 
 }  // namespace
 
+namespace training {
+
+// LibTorch takes every activation, gradient and dropout mask from malloc and frees it within the
+// step. glibc serves such multi-megabyte blocks with mmap (or trims the heap top after the free),
+// so every step faults the same pages back in: measured 19k extra page faults per step at
+// --layers 2 --latent 128 --ff 512, which made the step 0.59 s against 0.35 s in PyTorch eager
+// (whose allocation history happens to raise glibc's adaptive thresholds). The sizes repeat every
+// step, so training keeps freed blocks in the heap for reuse: blocks up to 32 MB (the largest
+// threshold glibc accepts) come from the heap, and the heap is trimmed only past 1 GB free.
+void keep_freed_blocks_for_reuse() {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
+TemosArch make_arch(const TrainOptions& o) {
+    TemosArch a;
+    a.latent_dim = o.arch.latent;
+    a.ff_size = o.arch.ff;
+    a.num_layers = o.arch.layers;
+    a.num_heads = o.arch.heads;
+    a.dropout = o.dropout;
+    a.text_kind = "glove";
+    a.text_width = kGloveDim;
+    return a;
+}
+
+}  // namespace training
+
 void apply_quick_settings(TrainOptions& o, bool max_minutes_given) {
     o.arch.layers = 1;
     o.arch.latent = 64;
@@ -656,61 +660,6 @@ TrainResult train_temos(const TrainOptions& opts, const Logger& log_fn) {
                                           ", is intact: continue with --resume"
                                     : std::string("no checkpoint had been written yet")));
     }
-}
-
-StepBenchmarkResult benchmark_train_step(const StepBenchmark& c) {
-    Communicator comm(c.distributed);
-    keep_freed_blocks_for_reuse();
-    torch::set_num_threads(c.threads);
-    torch::manual_seed(0);
-    net::register_glove_backbone();
-    TrainOptions o;
-    o.arch = c.arch;
-    net::TemosNet model(make_arch(o));
-    comm.broadcast_from_writer(model->parameters(true), "the weights broadcast");
-    model->train();
-    std::vector<torch::Tensor> params;
-    for (auto& p : model->parameters(true))
-        if (p.requires_grad()) params.push_back(p);
-    torch::optim::AdamW optimizer(params, torch::optim::AdamWOptions(o.lr).weight_decay(o.weight_decay));
-    // A global batch of c.batch clips, this rank's share of it as in training.
-    std::vector<Sample> global;
-    std::vector<Features> features(static_cast<size_t>(c.batch), make_features(c.frames));
-    std::mt19937_64 rng(0);
-    std::normal_distribution<float> normal;
-    for (auto& f : features)
-        for (float& v : f.values) v = normal(rng);
-    FeatureStats stats;
-    stats.mean.fill(0.0f);
-    stats.std.fill(1.0f);
-    const torch::Tensor table = torch::randn({64, kGloveDim});
-    for (auto& f : features) {
-        std::vector<int> ids(static_cast<size_t>(c.words));
-        for (int& id : ids) id = static_cast<int>(rng() % 64);
-        global.push_back(Sample{&f, ids, 0, c.frames});
-    }
-    StepBenchmarkResult r;
-    r.world_size = comm.world_size();
-    double reduce_seconds0 = 0, reduce_bytes0 = 0;
-    for (int i = 0; i < c.warmup + c.steps; ++i) {
-        if (i == c.warmup) {
-            reduce_seconds0 = comm.reduce_seconds();
-            reduce_bytes0 = comm.reduced_bytes();
-        }
-        const auto t0 = Clock::now();
-        const Shard shard = make_shard(global, comm.rank(), comm.world_size(), stats, table, o.arch.latent, i);
-        const Losses l = compute_losses(*model, shard, o, torch::Tensor());
-        optimizer.zero_grad();
-        l.total.backward();
-        std::vector<torch::Tensor> grads;
-        for (auto& p : params) grads.push_back(p.grad());
-        comm.all_reduce_sum(grads, "the gradient all-reduce");
-        optimizer.step();
-        if (i >= c.warmup) r.seconds_per_step += seconds_since(t0) / c.steps;
-    }
-    r.all_reduce_seconds_per_step = (comm.reduce_seconds() - reduce_seconds0) / c.steps;
-    r.all_reduce_bytes_per_step = (comm.reduced_bytes() - reduce_bytes0) / c.steps;
-    return r;
 }
 
 }  // namespace tv

@@ -3,7 +3,8 @@
 // train/batches.cpp   samples and padded batches of clips, the epoch's batch order
 // train/losses.cpp    the TEMOS losses of a batch and the validation limb-speed measure
 // train/checkpoint.cpp  bundle and checkpoint files, --init, the training history
-// train/train.cpp     the loop that uses them (train_temos) and the step benchmark
+// train/train.cpp     the loop that uses them (train_temos)
+// train/step_benchmark.cpp  the step benchmark (benchmark_train_step)
 #pragma once
 
 #include <functional>
@@ -22,6 +23,13 @@
 #include "train/train.h"
 
 namespace tv::training {
+
+// [SECTION] Set-up shared by training and the step benchmark (train/train.cpp)
+
+// The network's sizes for the options (GloVe text encoder).
+TemosArch make_arch(const TrainOptions& o);
+// malloc settings that keep a step's freed blocks for the next step (see train.cpp).
+void keep_freed_blocks_for_reuse();
 
 // [SECTION] Batches (train/batches.cpp)
 

@@ -1,6 +1,6 @@
 // latent_interpolation.h: the one lerp and slerp of latents (torch-free), used by
-// Temos::interpolate (model/temos.h) and by the window's live interpolation slider
-// (app/state/latent_math.h), so both give the same latent for the same alpha.
+// Temos::interpolation_latents (model/temos.h; the CLI and the window's slider both go through it)
+// and by the window's latent map for the path it draws, so all give the same latent for an alpha.
 #pragma once
 
 #include <vector>

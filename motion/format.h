@@ -1,7 +1,7 @@
 // format.h: printf-style formatting into a std::string.
 //
 // Used where text is laid out in columns or with fixed precision: `--info` (motion/motion_info.cpp)
-// and the window's labels (app/gui/gui_app.cpp). Lines longer than 511 bytes are cut. Also the
+// and the window's labels (app/gui/). Lines longer than 511 bytes are cut. Also the
 // escaping of user text that is echoed in messages.
 #pragma once
 

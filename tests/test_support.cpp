@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <sys/wait.h>
 
+#include "motion/error.h"
+
 namespace fs = std::filesystem;
 
 namespace tv::test {
@@ -56,6 +58,15 @@ int run_command(const std::string& command, std::string* output) {
     int status = ::pclose(pipe);
     if (output) *output = text;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string input_error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
 }
 
 }  // namespace tv::test

@@ -6,6 +6,7 @@
 // a message saying so, and a fresh clone still passes.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ std::vector<std::string> list_files(const std::string& dir, const std::string& e
 std::string make_temp_dir(const std::string& name);
 // Runs a shell command, returns its exit code; stdout+stderr go to `output` when given.
 int run_command(const std::string& command, std::string* output = nullptr);
+// The message of the InputError that `f` throws, or "" when it throws none.
+std::string input_error_of(const std::function<void()>& f);
 
 }  // namespace tv::test
 

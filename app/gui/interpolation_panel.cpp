@@ -53,6 +53,19 @@ void request(GuiState& s, std::vector<double> alphas) {
     s.session.interpolate(r);
 }
 
+// A labelled row of two radio buttons; returns whether the second is chosen.
+bool radio_pair(const char* label, const char* first, const char* second, bool second_chosen, const char* second_tooltip) {
+    int choice = second_chosen;
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextDisabled("%s", label);
+    ImGui::SameLine(60);
+    ImGui::RadioButton(first, &choice, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton(second, &choice, 1);
+    if (second_tooltip && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", second_tooltip);
+    return choice == 1;
+}
+
 void draw_endpoint(GuiState& s, const char* name, EndpointField& e, const char* purpose) {
     ImGui::PushID(name);
     ImGui::AlignTextToFramePadding();
@@ -100,24 +113,12 @@ void draw_interpolation_panel(GuiState& s) {
     ImGui::Spacing();
     ImGui::SetNextItemWidth(-1);
     if (ImGui::SliderFloat("##alpha", &f.alpha, 0.0f, 1.0f, "alpha %.2f", ImGuiSliderFlags_AlwaysClamp)) interpolate_at_alpha(s);
-    int method = f.spherical;
-    ImGui::AlignTextToFramePadding();
-    ImGui::TextDisabled("Path");
-    ImGui::SameLine(60);
-    ImGui::RadioButton("linear", &method, 0);
-    ImGui::SameLine();
-    ImGui::RadioButton("spherical", &method, 1);
-    int latent = f.shared_eps;
-    ImGui::AlignTextToFramePadding();
-    ImGui::TextDisabled("Latent");
-    ImGui::SameLine(60);
-    ImGui::RadioButton("mean", &latent, 0);
-    ImGui::SameLine();
-    ImGui::RadioButton("shared eps", &latent, 1);
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("both ends sampled with ONE eps (seed and fact of the prompt panel)");
-    if ((method == 1) != f.spherical || (latent == 1) != f.shared_eps) {
-        f.spherical = method == 1;
-        f.shared_eps = latent == 1;
+    const bool spherical = radio_pair("Path", "linear", "spherical", f.spherical, nullptr);
+    const bool shared_eps =
+        radio_pair("Latent", "mean", "shared eps", f.shared_eps, "both ends sampled with ONE eps (seed and fact of the prompt panel)");
+    if (spherical != f.spherical || shared_eps != f.shared_eps) {
+        f.spherical = spherical;
+        f.shared_eps = shared_eps;
         interpolate_at_alpha(s);
     }
     ImGui::SetNextItemWidth(110);

@@ -2,6 +2,8 @@
 // argument, and a bad line is an InputError naming the file and the line, before a window opens.
 #include <gtest/gtest.h>
 
+#include "tests/test_support.h"
+
 #include "app/state/gui_script.h"
 #include "motion/error.h"
 
@@ -9,12 +11,7 @@ namespace tv {
 namespace {
 
 std::string error_of(const std::string& text) {
-    try {
-        parse_gui_script(text, "s.script");
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return test::input_error_of([&] { parse_gui_script(text, "s.script"); });
 }
 
 TEST(GuiScript, CommandsBecomeTheirOpsWithArguments) {

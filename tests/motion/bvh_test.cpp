@@ -45,12 +45,7 @@ void expect_near(const glm::dvec3& a, const glm::dvec3& b, double tol = 1e-9) {
 }
 
 std::string message_of(const std::string& text) {
-    try {
-        parse_bvh(text, "bad.bvh");
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return test::input_error_of([&] { parse_bvh(text, "bad.bvh"); });
 }
 
 TEST(Bvh, ParsesHierarchyAndHeader) {

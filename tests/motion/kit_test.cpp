@@ -26,12 +26,7 @@ std::string row(int index, float base) {
 }
 
 std::string error_of(const std::string& text) {
-    try {
-        parse_kit_fke_csv(text, "00042_fke.csv");
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return test::input_error_of([&] { parse_kit_fke_csv(text, "00042_fke.csv"); });
 }
 
 TEST(Kit, ParsesAnFkeCsv) {

@@ -35,12 +35,7 @@ std::string floats(const std::vector<float>& v) {
 
 // The message of the InputError thrown by parsing `bytes`, or "" if nothing was thrown.
 std::string error_of(const std::string& bytes) {
-    try {
-        parse_npy(bytes, "x.npy");
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "";
+    return test::input_error_of([&] { parse_npy(bytes, "x.npy"); });
 }
 
 TEST(Npy, RoundTripFloat32AndFloat64) {

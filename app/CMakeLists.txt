@@ -1,4 +1,5 @@
-# The temos-viz executable: the CLI front ends (app/*.cpp) and, when enabled, the window (app/gui/).
+# The temos-viz program: the CLI front ends (app/*.cpp) and, when enabled, the window (app/gui/);
+# everything that needs LibTorch is in libtemos-viz-model.so, opened on first use.
 
 # The app state (app/state/): timeline, samples, history, interpolation cache, worker, settings, the
 # GUI script parser. Plain C++ with no GL and no ImGui, so the unit tests link it without a window;
@@ -17,20 +18,44 @@ target_include_directories(tv_session PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tv_session PUBLIC tv_app_state tv_model tv_motion)
 target_compile_options(tv_session PRIVATE -Wall -Wextra)
 
-# The command-line front ends (app/*.cpp but main.cpp and gui_main.cpp): headless export and
-# rendering, generation, training and evaluation, the benchmarks. A library so that the tests can
-# call the CLI's own code (tests/app/session_test.cpp compares it with the session).
-file(GLOB APP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM APP_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui_main.cpp)
-add_library(tv_app_cli STATIC ${APP_CLI_SOURCES})
+# The program's own front ends, which work on motion files (headless import, info, render, export,
+# the command line itself) and open the model layer only when a command needs it
+# (model_library.cpp). A library so that the tests can call the CLI's code.
+add_library(tv_app_cli STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/headless.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/render_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/model_library.cpp)
 target_include_directories(tv_app_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tv_app_cli PUBLIC tv_motion tv_model tv_train tv_renderer Threads::Threads)
+target_link_libraries(tv_app_cli PUBLIC tv_motion tv_model_core tv_renderer Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_options(tv_app_cli PRIVATE -Wall -Wextra)
+set_property(SOURCE model_library.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             TEMOS_VIZ_BUILT_MODEL_LIBRARY="$<TARGET_FILE:temos-viz-model>")
 
-add_executable(temos-viz ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gui_main.cpp)
+# The front ends that run the network (model_commands.h): generation, training and evaluation, the
+# inference benchmark and the window. They and LibTorch go into libtemos-viz-model.so.
+add_library(tv_app_model STATIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/generate_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/train_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bench_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/gui_main.cpp)
+target_include_directories(tv_app_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tv_app_model PUBLIC tv_app_cli tv_motion tv_model tv_train tv_renderer Threads::Threads)
+target_compile_options(tv_app_model PRIVATE -Wall -Wextra)
+
+add_library(temos-viz-model SHARED ${CMAKE_CURRENT_SOURCE_DIR}/model_library_entry.cpp)
+target_link_libraries(temos-viz-model PRIVATE tv_app_model)
+target_compile_options(temos-viz-model PRIVATE -Wall -Wextra)
+set_target_properties(temos-viz-model PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                      CXX_VISIBILITY_PRESET hidden)
+
+# The program links no LibTorch: main.cpp over tv_app_cli. Building it builds the model library.
+add_executable(temos-viz ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_include_directories(temos-viz PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(temos-viz PRIVATE tv_app_cli Threads::Threads)
 target_compile_options(temos-viz PRIVATE -Wall -Wextra)
+add_dependencies(temos-viz temos-viz-model)
 
 # The window: GLFW + Dear ImGui over the session. It does not link the training layer (tv_train),
 # and nothing under app/gui/ includes the CLI's headers. Debian's libimgui-dev ships the core as a
@@ -57,13 +82,15 @@ if(TEMOS_VIZ_BUILD_GUI)
   find_package(X11 REQUIRED)
   target_link_libraries(tv_app_gui PUBLIC tv_session tv_renderer tv_imgui_backends tv_glad X11::X11)
   target_compile_options(tv_app_gui PRIVATE -Wall -Wextra)
-  target_compile_definitions(temos-viz PRIVATE TEMOS_VIZ_HAVE_GUI=1)
-  target_link_libraries(temos-viz PRIVATE tv_app_gui)
+  set_property(SOURCE gui_main.cpp APPEND PROPERTY COMPILE_DEFINITIONS TEMOS_VIZ_HAVE_GUI=1)
+  target_link_libraries(tv_app_model PUBLIC tv_app_gui)
 endif()
 
-# cmake --install: the binary in bin/ and the default model in share/temos-viz/, where
-# model/default_model.cpp looks for it (<exe dir>/../share/temos-viz/default-model).
+# cmake --install: the binary in bin/, the model library in lib/temos-viz/ (where model_library.cpp
+# looks for it) and the default model in share/temos-viz/, where model/default_model.cpp looks for
+# it (<exe dir>/../share/temos-viz/default-model).
 install(TARGETS temos-viz RUNTIME DESTINATION bin)
+install(TARGETS temos-viz-model LIBRARY DESTINATION lib/temos-viz)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/default-model DESTINATION share/temos-viz)
 install(FILES ${PROJECT_SOURCE_DIR}/assets/MODEL_CARD.md DESTINATION share/temos-viz)
 

@@ -24,7 +24,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/commands.h"
+#include "app/model_commands.h"
 #include "model/default_model.h"
 #include "model/temos.h"
 #include "model/temos_bench.h"

@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/commands.h"
+#include "app/model_commands.h"
 #include "model/default_model.h"
 #include "model/temos.h"
 #include "motion/error.h"

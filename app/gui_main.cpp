@@ -2,7 +2,7 @@
 // Built without the window (TEMOS_VIZ_BUILD_GUI=OFF), it says so and points to --headless.
 #include <stdexcept>
 
-#include "app/commands.h"
+#include "app/model_commands.h"
 #include "motion/error.h"
 
 #ifdef TEMOS_VIZ_HAVE_GUI

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/model_commands.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "motion/foot_cleanup.h"
@@ -21,7 +22,7 @@ std::vector<Motion> gather_motions(const CliParams& params) {
     import_options.mapping_path = params.bvh_mapping;
     for (const std::string& path : params.motion_files) motions.push_back(load_motion_file(path, import_options));
     if (!params.texts.empty() || !params.interpolate.empty()) {
-        std::vector<Motion> generated = generate_motions(params);
+        std::vector<Motion> generated = model_commands().generate_motions(params);
         motions.insert(motions.end(), generated.begin(), generated.end());
     }
     if (params.clean_feet)

@@ -7,14 +7,15 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/model_commands.h"
 #include "model/default_model.h"
 #include "motion/error.h"
 
 namespace {
 
 int dispatch(const std::vector<std::string>& args) {
-    if (!args.empty() && args[0] == "train") return tv::run_train({args.begin() + 1, args.end()});
-    if (!args.empty() && args[0] == "eval") return tv::run_eval({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "train") return tv::model_commands().run_train({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "eval") return tv::model_commands().run_eval({args.begin() + 1, args.end()});
     const tv::CliParams params = tv::parse_cli(args);
     if (params.help) {
         std::fputs(tv::cli_usage(), stdout);
@@ -22,9 +23,9 @@ int dispatch(const std::vector<std::string>& args) {
         return 0;
     }
     if (params.bench_render) return tv::run_bench_render(params);
-    if (params.bench && params.gui_script.empty()) return tv::run_bench_inference(params);
+    if (params.bench && params.gui_script.empty()) return tv::model_commands().run_bench_inference(params);
     if (params.headless) return tv::run_headless(params);
-    return tv::run_gui(params);
+    return tv::model_commands().run_gui(params);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@
 
 #include <unistd.h>
 
-#include "app/commands.h"
+#include "app/model_commands.h"
 #include "model/default_model.h"
 #include "train/distributed.h"
 #include "train/eval.h"

@@ -2,6 +2,8 @@
 // communicator.h). The one translation unit that includes Gloo (USE_C10D_GLOO is set for it alone).
 #include "train/communicator.h"
 
+#include <csignal>
+
 #include <chrono>
 #include <cstdlib>
 
@@ -64,6 +66,10 @@ struct Communicator::Engine {
 Communicator::Communicator(const DistributedOptions& options) : options_(options) {
     if (!options_.enabled()) return;
     check_distributed_options(options_);
+    // A send to a rank that died raises SIGPIPE, which would end this rank silently (exit 141)
+    // before Gloo reports the failed collective; ignored, the send fails and the run stops with
+    // the message that names the collective and the checkpoint to resume from.
+    std::signal(SIGPIPE, SIG_IGN);
     engine_ = std::make_unique<Engine>();
     engine_->store = open_store(options_);
     auto pg_options = c10d::ProcessGroupGloo::Options::create(to_millis(options_.timeout_seconds));

@@ -91,14 +91,16 @@ TEST_F(CliRobustOutputs, AFullDiskDuringFramesLeavesNoFolder) {
 TEST_F(CliRobustOutputs, SigtermDuringFramesRemovesWhatTheRunWrote) {
     const std::string frames = dir + "/frames";
     std::string log;
-    // 300 frames at 640x360 take several seconds; the signal comes after one.
-    const std::string script = kBin + " --headless --motion " + source + " --motion " + source +
-                               " --duration 300f --size 640x360 --frames " + frames +
-                               " & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; echo rc=$?";
+    // 200 frames of two bodies at 640x360 take several seconds; the signal comes after the first.
+    const std::string longer = dir + "/walk200.npy";
+    ASSERT_EQ(test::run_command(kBin + " --headless --text \"a person walks forward\" --duration 200f --export " + longer, &log), 0)
+        << log;
+    const std::string script = kBin + " --headless --motion " + longer + " --motion " + longer + " --size 640x360 --frames " +
+                               frames + " & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; echo rc=$?";
     test::run_command("sh -c '" + script + "'", &log);
     EXPECT_NE(log.find("rc=143"), std::string::npos) << log;  // killed by SIGTERM, as without cleanup
     EXPECT_FALSE(fs::exists(frames)) << log;
-    EXPECT_EQ(listing(dir), "walk.npy\n");
+    EXPECT_EQ(listing(dir), "walk.npy\nwalk200.npy\n");
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // The window's session (app/session/session.h) against the CLI's own generation code
-// (generate_motions of app/commands.h, what `temos-viz --headless --text ...` runs): the same
+// (generate_motions of app/model_commands.h, what `temos-viz --headless --text ...` runs): the same
 // request gives byte-identical joints and the same labels and provenance, for sampled and mean
 // generation and for interpolations between a text and a motion file. Also the session's own
 // behaviour: the memo serves a repeated alpha without the model, strips hide the other samples, a
@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/commands.h"
+#include "app/model_commands.h"
 #include "app/session/session.h"
 #include "motion/export_file.h"
 #include "tests/app/random_bundle.h"

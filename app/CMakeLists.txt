@@ -19,13 +19,15 @@ target_link_libraries(tv_session PUBLIC tv_app_state tv_model tv_motion)
 target_compile_options(tv_session PRIVATE -Wall -Wextra)
 
 # The program's own front ends, which work on motion files (headless import, info, render, export,
-# the command line itself) and open the model layer only when a command needs it
+# bulk stills and exports, the start-up benchmark, the command line itself) and open the model layer only when a command needs it
 # (model_library.cpp). A library so that the tests can call the CLI's code.
 add_library(tv_app_cli STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/cli.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/headless.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/export_cli.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/render_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bulk_cli.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/bench_startup_cli.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/model_library.cpp)
 target_include_directories(tv_app_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tv_app_cli PUBLIC tv_motion tv_model_core tv_renderer Threads::Threads ${CMAKE_DL_LIBS})

@@ -124,6 +124,14 @@ CliParams parse_cli(const std::vector<std::string>& args) {
         else if (arg == "--frames") p.frames_dir = cur.value(arg);
         else if (arg == "--overwrite") p.overwrite = true;
         else if (arg == "--video") p.video_path = cur.value(arg);
+        else if (arg == "--render-each") p.render_each = cur.value(arg);
+        else if (arg == "--export-each") p.export_each = cur.value(arg);
+        else if (arg == "--contact-sheet") p.contact_sheet = cur.value(arg);
+        else if (arg == "--sheet-columns") {
+            long long n = parse_integer(arg, cur.value(arg));
+            if (n < 1 || n > 1000) throw InputError("--sheet-columns: must be within 1..1000, got " + std::to_string(n));
+            p.sheet_columns = static_cast<int>(n);
+        }
         else if (arg == "--frame") {
             long long f = parse_integer(arg, cur.value(arg));
             if (f < 0 || f > 100000000) throw InputError("--frame: must be within 0..100000000, got " + std::to_string(f));
@@ -138,7 +146,10 @@ CliParams parse_cli(const std::vector<std::string>& args) {
             if (k < 2 || k > 64) throw InputError("--sequence: must be within 2..64 poses");
             p.sequence = static_cast<int>(k);
         }
-        else if (arg == "--size") parse_size(cur.value(arg), p.width, p.height);
+        else if (arg == "--size") {
+            parse_size(cur.value(arg), p.width, p.height);
+            p.size_given = true;
+        }
         else if (arg == "--camera") p.camera = cur.value(arg);
         else if (arg == "--layout") {
             p.layout = cur.value(arg);
@@ -147,6 +158,7 @@ CliParams parse_cli(const std::vector<std::string>& args) {
         }
         else if (arg == "--bench") p.bench = true;
         else if (arg == "--bench-render") p.bench_render = true;
+        else if (arg == "--bench-startup") p.bench_startup = true;
         else if (arg == "--gui-script") p.gui_script = cur.value(arg);
         else throw InputError("unknown option '" + arg + "' (see temos-viz --help)");
     }
@@ -164,8 +176,8 @@ Usage:
   temos-viz eval --model BUNDLE --data DIR [...]  (see temos-viz eval --help)
 
 Motion sources (any number, combined in order):
-  --motion FILE           a BVH, NPY ([T,21,3] at 100 fps, [T,22|52,3] SMPL, [T,64] features)
-                          or KIT {id}_fke.csv motion
+  --motion FILE|DIR       a BVH, NPY ([T,21,3] at 100 fps, [T,22|52,3] SMPL, [T,64] features)
+                          or KIT {id}_fke.csv motion; a folder: every such file in it, sorted
   --bvh-mapping FILE      JSON joint mapping (MMM code -> BVH joint) for BVH skeletons other than
                           the built-in Bandai Namco and CMU presets
   --text "SENTENCE"       generate from text with the model
@@ -198,6 +210,15 @@ Outputs:
   --overwrite             let --frames write into a folder that already holds files
   --video FILE.mp4        a video through ffmpeg (when installed)
 
+Many files in one process (each --motion input on its own; one that fails is reported and the
+others go on, exit code 2 when any failed; every file lands whole or not at all):
+  --render-each DIR       DIR/<name>.png, a still of each input
+  --export-each PATTERN   an export of each input, "{name}" replaced by its name
+                          (e.g. out/{name}.glb; the extension chooses the format)
+  --contact-sheet FILE    one PNG with a captioned still of every input in a grid (cells of
+                          --size, default 320x180)
+  --sheet-columns N       columns of the contact sheet (default: about square)
+
 Rendering:
   --frame N | --time S    which frame (default: the middle one)
   --sequence K            K evenly spaced poses in one still
@@ -209,6 +230,8 @@ Rendering:
 Benchmarks:
   --bench                 model inference benchmark
   --bench-render          offscreen rendering benchmark
+  --bench-startup         whole-process times of file and model commands (medians of 5 runs);
+                          with --motion DIR also bulk stills per second over its files
   --gui-script FILE       drive the window from a script, then exit (with --bench: GUI frame
                           times; see app/state/gui_script.h, tests/app/gui_bench.script)
 

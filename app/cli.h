@@ -53,6 +53,11 @@ struct CliParams {
     std::string frames_dir;
     bool overwrite = false;  // --frames into a non-empty folder
     std::string video_path;
+    // Many inputs in one process (app/bulk_cli.cpp): per-input outputs and a contact sheet.
+    std::string render_each;    // --render-each DIR: DIR/<name>.png per --motion input
+    std::string export_each;    // --export-each PATTERN: "{name}" replaced by each input's name
+    std::string contact_sheet;  // --contact-sheet FILE.png: one captioned still per input
+    int sheet_columns = 0;      // 0: about square
 
     // Rendering.
     int frame = -1;           // -1: middle frame
@@ -60,12 +65,14 @@ struct CliParams {
     int sequence = 0;         // K poses in one still; 0: off
     int width = 960;
     int height = 540;
+    bool size_given = false;  // --size on the command line (the contact sheet's cells default smaller)
     std::string camera = "auto";
     std::string layout = "overlay";
 
     // Benchmarks and test hooks.
     bool bench = false;         // --bench: model inference benchmark (or GUI frame times with --gui-script)
     bool bench_render = false;  // --bench-render
+    bool bench_startup = false; // --bench-startup
     std::string gui_script;     // --gui-script FILE: drive the window from a script, then exit
 
     std::vector<std::string> unknown_for_subcommand;

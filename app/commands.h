@@ -10,6 +10,8 @@
 
 #include "app/cli.h"
 #include "motion/motion.h"
+#include "renderer/headless_renderer.h"
+#include "renderer/scene.h"
 
 namespace tv {
 
@@ -26,5 +28,20 @@ void export_motions(const std::vector<Motion>& motions, const CliParams& params)
 // --render / --frames / --video (render_cli.cpp).
 void check_render_request(const CliParams& params);
 void render_motions(const std::vector<Motion>& motions, const CliParams& params);
+// The scene of a --render still: the motions named, tinted and laid out as --render does, at the
+// time --frame / --time ask for (InputError when out of range), else the middle frame.
+Scene still_scene(const std::vector<Motion>& motions, const CliParams& params);
+// That scene drawn at --size with --camera (what --render writes).
+Image render_still(HeadlessRenderer& renderer, const Scene& scene, const CliParams& params);
+
+// --render-each / --export-each / --contact-sheet: every --motion input on its own (bulk_cli.cpp).
+bool wants_bulk(const CliParams& params);
+int run_bulk(const CliParams& params);
+
+// --bench-startup: whole-process times and bulk stills per second (bulk_cli.cpp).
+int run_bench_startup(const CliParams& params);
+
+// The motion files a --motion argument names: the file itself, or a folder's motion files, sorted.
+std::vector<std::string> expand_motion_inputs(const std::vector<std::string>& args);
 
 }  // namespace tv

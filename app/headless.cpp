@@ -41,7 +41,10 @@ bool wants_render(const CliParams& params) {
 
 }  // namespace
 
-int run_headless(const CliParams& params) {
+int run_headless(const CliParams& request) {
+    if (wants_bulk(request)) return run_bulk(request);
+    CliParams params = request;
+    params.motion_files = expand_motion_inputs(request.motion_files);
     const bool has_source = !params.motion_files.empty() || !params.texts.empty() || !params.interpolate.empty();
     if (!has_source) throw InputError("--headless: no motion source (give --motion FILE, --text or --interpolate)");
     if (!params.info && params.export_path.empty() && !wants_render(params))

@@ -23,6 +23,7 @@ int dispatch(const std::vector<std::string>& args) {
         return 0;
     }
     if (params.bench_render) return tv::run_bench_render(params);
+    if (params.bench_startup) return tv::run_bench_startup(params);
     if (params.bench && params.gui_script.empty()) return tv::model_commands().run_bench_inference(params);
     if (params.headless) return tv::run_headless(params);
     return tv::model_commands().run_gui(params);

@@ -140,6 +140,25 @@ void write_video(HeadlessRenderer& renderer, Scene& scene, const Camera& camera,
     if (!ok || status != 0) throw std::runtime_error("--video: ffmpeg failed (exit status " + std::to_string(status) + ")");
 }
 
+// --frame / --time as a time on the scene's timeline, checked against the reference motion
+// before any GL work so a bad frame writes nothing; default: the middle frame.
+double still_time(const SceneMotion& ref, const CliParams& params) {
+    int frame = (ref.frames() - 1) / 2;
+    if (params.frame >= 0) {
+        if (params.frame >= ref.frames())
+            throw InputError("--frame " + std::to_string(params.frame) + ": out of range, the motion has " +
+                             std::to_string(ref.frames()) + " frames (0.." + std::to_string(ref.frames() - 1) + ")");
+        frame = params.frame;
+    }
+    if (params.time >= 0) {
+        if (params.time > ref.duration_seconds() + 1e-9)
+            throw InputError("--time " + std::to_string(params.time) + ": out of range, the motion lasts " +
+                             std::to_string(ref.duration_seconds()) + " s");
+        return params.time;
+    }
+    return frame / static_cast<double>(ref.fps);
+}
+
 }  // namespace
 
 void check_render_request(const CliParams& params) {
@@ -182,28 +201,23 @@ void check_render_request(const CliParams& params) {
     }
 }
 
-void render_motions(const std::vector<Motion>& motions, const CliParams& params) {
-    const auto t0 = std::chrono::steady_clock::now();
+Scene still_scene(const std::vector<Motion>& motions, const CliParams& params) {
     if (motions.empty()) throw InputError("--render: no motion to render");
     Scene scene = build_scene(motions, params);
+    scene.time = still_time(scene.motions[reference_motion(scene)], params);
+    return scene;
+}
+
+Image render_still(HeadlessRenderer& renderer, const Scene& scene, const CliParams& params) {
+    return renderer.render(scene, parse_camera_spec(params.camera), params.width, params.height,
+                           default_supersample(params.width, params.height));
+}
+
+void render_motions(const std::vector<Motion>& motions, const CliParams& params) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Scene scene = still_scene(motions, params);
     const Camera camera = parse_camera_spec(params.camera);
     const SceneMotion& ref = scene.motions[reference_motion(scene)];
-
-    // Which instant (for --render): validated before any GL work so a bad frame writes nothing.
-    int frame = (ref.frames() - 1) / 2;
-    if (params.frame >= 0) {
-        if (params.frame >= ref.frames())
-            throw InputError("--frame " + std::to_string(params.frame) + ": out of range, the motion has " +
-                             std::to_string(ref.frames()) + " frames (0.." + std::to_string(ref.frames() - 1) + ")");
-        frame = params.frame;
-    }
-    scene.time = frame / static_cast<double>(ref.fps);
-    if (params.time >= 0) {
-        if (params.time > ref.duration_seconds() + 1e-9)
-            throw InputError("--time " + std::to_string(params.time) + ": out of range, the motion lasts " +
-                             std::to_string(ref.duration_seconds()) + " s");
-        scene.time = params.time;
-    }
 
     const double t_scene = seconds_since(t0);
     HeadlessRenderer renderer;
@@ -214,8 +228,7 @@ void render_motions(const std::vector<Motion>& motions, const CliParams& params)
                             "x" + std::to_string(params.height) + ", supersampling " + std::to_string(supersample) + "x");
 
     if (!params.render_path.empty()) {
-        const Image image = renderer.render(scene, camera, params.width, params.height, supersample);
-        write_png(params.render_path, image);
+        write_png(params.render_path, render_still(renderer, scene, params));
         log_verbose(params, "wrote " + params.render_path + " (frame " + std::to_string(ref.frame_at(scene.time)) + ")");
     }
     if (!params.frames_dir.empty()) {

@@ -91,6 +91,7 @@ struct SceneOptions {
     // else 0); 0: every pose where it is.
     float sequence_spacing = -1.0f;
     float row_gap = 0.5f;      // metres between neighbouring paths in the row layout
+    std::string caption;       // drawn at the image's top-left corner ("" none): a contact sheet's names
     SceneStyle style;
 };
 

@@ -429,6 +429,10 @@ struct SceneRenderer::Impl {
                 append_text(labels, text, std::floor(x), std::floor(y), scale, glm::vec4(color, 1.0f));
             }
         }
+        if (!scene.options.caption.empty()) {
+            const float scale = std::max(1.0f, std::floor(height / 270.0f + 0.5f));
+            append_text(labels, scene.options.caption, 5.0f * scale, 4.0f * scale, scale, glm::vec4(style.label, 1.0f));
+        }
 
         glViewport(0, 0, width, height);
         glDisable(GL_BLEND);

@@ -65,6 +65,19 @@ TEST_F(CliBulk, EveryInputGetsItsOutputsAndTheSheetHasACellEach) {
     EXPECT_GT(pixel(150, 10), 150);
 }
 
+TEST_F(CliBulk, AFolderIsItsMotionFilesInOrder) {
+    std::string log;
+    ASSERT_EQ(test::run_headless("--motion " + clips + " --info", &log), 0) << log;
+    const size_t a = log.find("set_walk_a"), b = log.find("set_walk_b"), c = log.find("set_walk_c");
+    ASSERT_NE(c, std::string::npos) << log;
+    EXPECT_LT(a, b);
+    EXPECT_LT(b, c);
+    EXPECT_EQ(log.find("notes"), std::string::npos) << "not a motion file";
+    fs::create_directories(dir + "/empty");
+    EXPECT_EQ(test::run_headless("--motion " + dir + "/empty --info", &log), 2);
+    EXPECT_NE(log.find("holds no motion files"), std::string::npos) << log;
+}
+
 TEST_F(CliBulk, ABadInputIsNamedAndTheOthersAreStillWritten) {
     std::ofstream(clips + "/set_broken.npy") << "this is no npy file";
     std::string log;

@@ -33,31 +33,45 @@ target_include_directories(tv_app_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tv_app_cli PUBLIC tv_motion tv_model_core tv_renderer Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_options(tv_app_cli PRIVATE -Wall -Wextra)
 set_property(SOURCE model_library.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             TEMOS_VIZ_BUILT_MODEL_LIBRARY="$<TARGET_FILE:temos-viz-model>")
+             TEMOS_VIZ_BUILT_LIBRARY_DIR="${CMAKE_BINARY_DIR}/bin")
 
-# The front ends that run the network (model_commands.h): generation, training and evaluation, the
-# inference benchmark and the window. They and LibTorch go into libtemos-viz-model.so.
+# The front ends that run the network (model_commands.h), in two libraries the program opens on
+# first use: generation, the inference benchmark and the window with LibTorch in
+# libtemos-viz-model.so; training and evaluation in libtemos-viz-train.so.
 add_library(tv_app_model STATIC
   ${CMAKE_CURRENT_SOURCE_DIR}/generate_cli.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/train_cli.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/bench_cli.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/gui_main.cpp)
 target_include_directories(tv_app_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tv_app_model PUBLIC tv_app_cli tv_motion tv_model tv_train tv_renderer Threads::Threads)
+target_link_libraries(tv_app_model PUBLIC tv_app_cli tv_motion tv_model tv_renderer Threads::Threads)
 target_compile_options(tv_app_model PRIVATE -Wall -Wextra)
 
-add_library(temos-viz-model SHARED ${CMAKE_CURRENT_SOURCE_DIR}/model_library_entry.cpp)
-target_link_libraries(temos-viz-model PRIVATE tv_app_model)
-target_compile_options(temos-viz-model PRIVATE -Wall -Wextra)
-set_target_properties(temos-viz-model PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
-                      CXX_VISIBILITY_PRESET hidden)
+add_library(tv_app_training STATIC ${CMAKE_CURRENT_SOURCE_DIR}/train_cli.cpp)
+target_include_directories(tv_app_training PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tv_app_training PUBLIC tv_app_cli tv_motion tv_model tv_train Threads::Threads)
+target_compile_options(tv_app_training PRIVATE -Wall -Wextra)
 
-# The program links no LibTorch: main.cpp over tv_app_cli. Building it builds the model library.
+foreach(lib model train)
+  if(lib STREQUAL "model")
+    set(front tv_app_model)
+    set(entry model_library_entry.cpp)
+  else()
+    set(front tv_app_training)
+    set(entry training_library_entry.cpp)
+  endif()
+  add_library(temos-viz-${lib} SHARED ${CMAKE_CURRENT_SOURCE_DIR}/${entry})
+  target_link_libraries(temos-viz-${lib} PRIVATE ${front})
+  target_compile_options(temos-viz-${lib} PRIVATE -Wall -Wextra)
+  set_target_properties(temos-viz-${lib} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                        CXX_VISIBILITY_PRESET hidden)
+endforeach()
+
+# The program links no LibTorch: main.cpp over tv_app_cli. Building it builds both libraries.
 add_executable(temos-viz ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_include_directories(temos-viz PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(temos-viz PRIVATE tv_app_cli Threads::Threads)
 target_compile_options(temos-viz PRIVATE -Wall -Wextra)
-add_dependencies(temos-viz temos-viz-model)
+add_dependencies(temos-viz temos-viz-model temos-viz-train)
 
 # The window: GLFW + Dear ImGui over the session. It does not link the training layer (tv_train),
 # and nothing under app/gui/ includes the CLI's headers. Debian's libimgui-dev ships the core as a
@@ -92,12 +106,13 @@ endif()
 # looks for it) and the default model in share/temos-viz/, where model/default_model.cpp looks for
 # it (<exe dir>/../share/temos-viz/default-model).
 install(TARGETS temos-viz RUNTIME DESTINATION bin)
-install(TARGETS temos-viz-model LIBRARY DESTINATION lib/temos-viz)
+install(TARGETS temos-viz-model temos-viz-train LIBRARY DESTINATION lib/temos-viz)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/default-model DESTINATION share/temos-viz)
 install(FILES ${PROJECT_SOURCE_DIR}/assets/MODEL_CARD.md DESTINATION share/temos-viz)
 
-# The layering the window depends on, checked at configure time: nothing the window links reaches
-# the training layer (the window gets its latent-map sentences from the bundle, not from train/).
+# The layering the window depends on, checked at configure time: nothing the window's library
+# (libtemos-viz-model.so) links reaches the training layer or the CLI's model front ends (the window
+# gets its latent-map sentences from the bundle, not from train/).
 function(tv_collect_links target out)
   set(seen ${${out}})
   get_target_property(links ${target} LINK_LIBRARIES)
@@ -111,10 +126,15 @@ function(tv_collect_links target out)
   endif()
   set(${out} ${seen} PARENT_SCOPE)
 endfunction()
+set(gui_links "")
+tv_collect_links(temos-viz-model gui_links)
+if("tv_train" IN_LIST gui_links OR "tv_app_training" IN_LIST gui_links)
+  message(FATAL_ERROR "libtemos-viz-model.so (the window) links the training layer: ${gui_links}")
+endif()
 if(TARGET tv_app_gui)
   set(gui_links "")
   tv_collect_links(tv_app_gui gui_links)
-  if("tv_train" IN_LIST gui_links OR "tv_app_cli" IN_LIST gui_links)
-    message(FATAL_ERROR "tv_app_gui links the training layer or the CLI: ${gui_links}")
+  if("tv_app_cli" IN_LIST gui_links)
+    message(FATAL_ERROR "tv_app_gui links the CLI: ${gui_links}")
   endif()
 endif()

@@ -14,8 +14,8 @@
 namespace {
 
 int dispatch(const std::vector<std::string>& args) {
-    if (!args.empty() && args[0] == "train") return tv::model_commands().run_train({args.begin() + 1, args.end()});
-    if (!args.empty() && args[0] == "eval") return tv::model_commands().run_eval({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "train") return tv::training_commands().run_train({args.begin() + 1, args.end()});
+    if (!args.empty() && args[0] == "eval") return tv::training_commands().run_eval({args.begin() + 1, args.end()});
     const tv::CliParams params = tv::parse_cli(args);
     if (params.help) {
         std::fputs(tv::cli_usage(), stdout);

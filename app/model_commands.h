@@ -1,9 +1,13 @@
-// model_commands.h: the front ends that run the network. They live in libtemos-viz-model.so, with
-// the model and training layers and the window, and the temos-viz program opens that library only
-// when a command needs one of them (model_commands() below): importing, inspecting, rendering and
-// exporting motion files never maps LibTorch, which would cost most of such a command's time.
+// model_commands.h: the front ends that run the network, in two libraries that the temos-viz
+// program opens only when a command needs them (model_commands(), training_commands() below):
+//   libtemos-viz-model.so   generation, the inference benchmark and the window (model layer,
+//                           session, GUI), so importing, inspecting, rendering and exporting
+//                           motion files never maps LibTorch, which would cost most of their time;
+//   libtemos-viz-train.so   training and evaluation (the training layer on the model layer), so
+//                           the window and generation never load the trainer.
 //
-// Tests link these functions directly (tv_app_model); the program reaches them through the table.
+// Tests link these functions directly (tv_app_model, tv_app_training); the program reaches them
+// through the tables.
 #pragma once
 
 #include <string>
@@ -24,21 +28,25 @@ int run_bench_inference(const CliParams& params);
 // The GLFW + Dear ImGui window (gui_main.cpp).
 int run_gui(const CliParams& params);
 
-// The same functions as the library hands them to the program.
+// The same functions as the libraries hand them to the program.
 struct ModelCommands {
     std::vector<Motion> (*generate_motions)(const CliParams&);
-    int (*run_train)(const std::vector<std::string>&);
-    int (*run_eval)(const std::vector<std::string>&);
     int (*run_bench_inference)(const CliParams&);
     int (*run_gui)(const CliParams&);
 };
+struct TrainingCommands {
+    int (*run_train)(const std::vector<std::string>&);
+    int (*run_eval)(const std::vector<std::string>&);
+};
 
-// Opens libtemos-viz-model.so on first use: beside the program, then in ../lib/temos-viz (after
-// cmake --install), then where this build put it. Throws std::runtime_error naming every place
-// tried and the loader's message when it cannot be opened.
+// Open their library on first use: beside the program, then in ../lib/temos-viz (after cmake
+// --install), then where this build put it. Throw std::runtime_error naming every place tried and
+// the loader's message when it cannot be opened.
 const ModelCommands& model_commands();
+const TrainingCommands& training_commands();
 
-// The library's one exported symbol, the table above (model_library_entry.cpp).
+// Each library's one exported symbol, its table (model_library_entry.cpp, training_library_entry.cpp).
 extern "C" const ModelCommands* temos_viz_model_commands();
+extern "C" const TrainingCommands* temos_viz_training_commands();
 
 }  // namespace tv

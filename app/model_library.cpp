@@ -1,5 +1,5 @@
-// model_library.cpp: opens libtemos-viz-model.so when a command first needs the network (see
-// model_commands.h).
+// model_library.cpp: opens libtemos-viz-model.so or libtemos-viz-train.so when a command first
+// needs it (see model_commands.h).
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -13,29 +13,29 @@
 namespace tv {
 namespace {
 
-constexpr const char* kLibraryName = "libtemos-viz-model.so";
-
 std::string program_dir() {
     std::error_code ec;
     const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     return ec ? std::string() : exe.parent_path().string();
 }
 
-std::vector<std::string> candidates() {
+std::vector<std::string> candidates(const std::string& name) {
     std::vector<std::string> out;
     const std::string dir = program_dir();
     if (!dir.empty()) {
-        out.push_back(dir + "/" + kLibraryName);
-        out.push_back(dir + "/../lib/temos-viz/" + kLibraryName);
+        out.push_back(dir + "/" + name);
+        out.push_back(dir + "/../lib/temos-viz/" + name);
     }
     // Where this build wrote it, for a program copied elsewhere (unless that is the first place).
-    if (out.empty() || out.front() != TEMOS_VIZ_BUILT_MODEL_LIBRARY) out.push_back(TEMOS_VIZ_BUILT_MODEL_LIBRARY);
+    const std::string built = std::string(TEMOS_VIZ_BUILT_LIBRARY_DIR) + "/" + name;
+    if (out.empty() || out.front() != built) out.push_back(built);
     return out;
 }
 
-const ModelCommands& open_library() {
+// The table `symbol` of library `name`.
+const void* open_library(const std::string& name, const char* symbol) {
     std::string tried;
-    for (const std::string& path : candidates()) {
+    for (const std::string& path : candidates(name)) {
         std::error_code ec;
         if (!std::filesystem::exists(path, ec)) {
             tried += "\n  " + path + " (not there)";
@@ -48,22 +48,29 @@ const ModelCommands& open_library() {
             tried += "\n  " + path + ": " + dlerror();
             continue;
         }
-        using Entry = const ModelCommands* (*)();
-        auto entry = reinterpret_cast<Entry>(dlsym(handle, "temos_viz_model_commands"));
+        using Entry = const void* (*)();
+        auto entry = reinterpret_cast<Entry>(dlsym(handle, symbol));
         if (!entry) {
-            tried += "\n  " + path + ": no temos_viz_model_commands (" + dlerror() + ")";
+            tried += "\n  " + path + ": no " + symbol + " (" + dlerror() + ")";
             continue;
         }
-        return *entry();
+        return entry();
     }
-    throw std::runtime_error(std::string("cannot open the model layer ") + kLibraryName + ", tried:" + tried);
+    throw std::runtime_error("cannot open " + name + ", tried:" + tried);
 }
 
 }  // namespace
 
 const ModelCommands& model_commands() {
-    static const ModelCommands& commands = open_library();
-    return commands;
+    static const auto* commands =
+        static_cast<const ModelCommands*>(open_library("libtemos-viz-model.so", "temos_viz_model_commands"));
+    return *commands;
+}
+
+const TrainingCommands& training_commands() {
+    static const auto* commands =
+        static_cast<const TrainingCommands*>(open_library("libtemos-viz-train.so", "temos_viz_training_commands"));
+    return *commands;
 }
 
 }  // namespace tv

@@ -4,7 +4,7 @@
 namespace tv {
 
 extern "C" __attribute__((visibility("default"))) const ModelCommands* temos_viz_model_commands() {
-    static const ModelCommands commands{generate_motions, run_train, run_eval, run_bench_inference, run_gui};
+    static const ModelCommands commands{generate_motions, run_bench_inference, run_gui};
     return &commands;
 }
 

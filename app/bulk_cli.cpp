@@ -115,17 +115,11 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
     }
 }
 
-// The inputs' names as the sheet captions them: a prefix that all share, up to a '_' or '-'
-// ("dataset-1_"), is dropped, so each caption says what differs.
+// The inputs' names as the sheet captions them, minus the prefix all share ("dataset-1_").
 std::vector<std::string> caption_names(const std::vector<std::string>& inputs) {
     std::vector<std::string> names;
     for (const std::string& in : inputs) names.push_back(input_name(in));
-    if (names.size() < 2) return names;
-    std::string prefix = names.front();
-    for (const std::string& n : names) prefix.resize(std::mismatch(prefix.begin(), prefix.end(), n.begin(), n.end()).first - prefix.begin());
-    const size_t cut = prefix.find_last_of("_-");
-    if (cut == std::string::npos) return names;
-    for (std::string& n : names) n = n.substr(cut + 1);
+    drop_shared_prefix(names);
     return names;
 }
 

@@ -22,6 +22,7 @@
 
 #include "app/commands.h"
 #include "motion/error.h"
+#include "motion/format.h"
 #include "motion/file_io.h"
 #include "motion/npy.h"
 #include "motion/output_transaction.h"
@@ -79,20 +80,10 @@ Scene build_scene(const std::vector<Motion>& motions, const CliParams& params) {
         const bool shared = std::count_if(motions.begin(), motions.end(), same_text) > 1;
         if (!m.provenance.text.empty() && !shared) s.label = m.provenance.text;
     }
-    // Several files from one data set share a long prefix ("dataset-1_walk_..."): drop it, up to a
-    // '_' or '-' boundary, so the labels say what differs.
-    if (scene.motions.size() > 1) {
-        std::string prefix = scene.motions[0].label;
-        for (const SceneMotion& s : scene.motions) {
-            size_t n = 0;
-            while (n < prefix.size() && n < s.label.size() && prefix[n] == s.label[n]) ++n;
-            prefix.resize(n);
-        }
-        const size_t cut = prefix.find_last_of("_-");
-        if (cut != std::string::npos)
-            for (SceneMotion& s : scene.motions)
-                if (s.label.size() > cut + 1) s.label = s.label.substr(cut + 1);
-    }
+    std::vector<std::string> labels;
+    for (const SceneMotion& s : scene.motions) labels.push_back(s.label);
+    drop_shared_prefix(labels);
+    for (size_t i = 0; i < labels.size(); ++i) scene.motions[i].label = labels[i];
     assign_default_tints(scene);
     // One file needs no name tag; several (or generated motions) do.
     const bool generated = !motions.empty() && !motions.front().provenance.text.empty();

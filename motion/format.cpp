@@ -1,6 +1,7 @@
 // format.cpp: see format.h.
 #include "motion/format.h"
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 
@@ -28,6 +29,17 @@ std::string printable(const std::string& text) {
         }
     }
     return out;
+}
+
+void drop_shared_prefix(std::vector<std::string>& names) {
+    if (names.size() < 2) return;
+    std::string prefix = names.front();
+    for (const std::string& n : names)
+        prefix.resize(static_cast<size_t>(std::mismatch(prefix.begin(), prefix.end(), n.begin(), n.end()).first - prefix.begin()));
+    const size_t cut = prefix.find_last_of("_-");
+    if (cut == std::string::npos) return;
+    for (std::string& n : names)
+        if (n.size() > cut + 1) n = n.substr(cut + 1);
 }
 
 }  // namespace tv

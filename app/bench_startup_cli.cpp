@@ -71,12 +71,22 @@ void print_row(const char* what, const RunFigures& r) {
     std::printf("  %-44s %7.3f s  %7.0f MiB peak\n", what, r.seconds, r.peak_mib);
 }
 
+// The benchmark's scratch folder, removed however the benchmark ends.
+struct ScratchDir {
+    fs::path path = fs::temp_directory_path() / ("temos-viz-bench-" + std::to_string(::getpid()));
+    ScratchDir() { fs::create_directories(path); }
+    ~ScratchDir() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+};
+
 }  // namespace
 
 int run_bench_startup(const CliParams& params) {
     const std::vector<std::string> inputs = expand_motion_inputs(params.motion_files);
-    const fs::path tmp = fs::temp_directory_path() / ("temos-viz-bench-" + std::to_string(::getpid()));
-    fs::create_directories(tmp);
+    const ScratchDir scratch;
+    const fs::path& tmp = scratch.path;
     const std::string png = (tmp / "still.png").string();
     std::string file = inputs.empty() ? "" : inputs.front();
     constexpr int kRuns = 5;
@@ -91,8 +101,9 @@ int run_bench_startup(const CliParams& params) {
     print_row("--render of a text, default model (960x540)",
               median_of({"--headless", "--text", "a person walks forward", "--render", png}, kRuns));
     if (inputs.size() > 1) {
+        // The --motion arguments as given (a folder stays one argument).
         std::vector<std::string> args = {"--headless", "--contact-sheet", (tmp / "sheet.png").string()};
-        for (const std::string& in : inputs) {
+        for (const std::string& in : params.motion_files) {
             args.push_back("--motion");
             args.push_back(in);
         }
@@ -101,7 +112,6 @@ int run_bench_startup(const CliParams& params) {
                     "%.0f MiB peak\n",
                     inputs.size(), bulk.seconds, inputs.size() / bulk.seconds, bulk.peak_mib);
     }
-    fs::remove_all(tmp);
     return 0;
 }
 

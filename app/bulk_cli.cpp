@@ -4,6 +4,7 @@
 // Previewing a dataset one process per clip pays the start-up for every clip; here one renderer
 // context serves every input. Each input is its own request: its files land whole or not at all
 // (output_transaction.h), and an input that fails is reported by name while the others go on.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,12 +14,14 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "app/commands.h"
 #include "motion/error.h"
 #include "motion/export_file.h"
 #include "motion/file_io.h"
 #include "motion/foot_cleanup.h"
+#include "motion/gltf_export.h"
 #include "motion/format.h"
 #include "motion/import.h"
 #include "motion/motion_info.h"
@@ -100,6 +103,8 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
         throw InputError("--render-each: '" + p.render_each + "' exists and is not a directory");
     if (!p.export_each.empty() && p.export_each.find("{name}") == std::string::npos)
         throw InputError("--export-each: '" + p.export_each + "' has no {name} (e.g. out/{name}.glb)");
+    if (fs::path(p.export_each).parent_path().string().find("{name}") != std::string::npos)
+        throw InputError("--export-each: '" + p.export_each + "': {name} may only stand in the file name, not in a folder");
     if (!p.contact_sheet.empty()) {
         if (file_extension(p.contact_sheet) != ".png")
             throw InputError("--contact-sheet: expected a .png file, got '" + p.contact_sheet + "'");
@@ -113,6 +118,25 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
             throw InputError("--motion: '" + in + "' and '" + it->second + "' have the same name '" + it->first +
                              "', so their outputs would overwrite each other");
     }
+    // No output may replace an input (--export-each in the inputs' own folder with their format).
+    std::set<std::pair<dev_t, ino_t>> input_files;
+    for (const std::string& in : inputs) {
+        struct stat st {};
+        if (::stat(in.c_str(), &st) == 0) input_files.insert({st.st_dev, st.st_ino});
+    }
+    for (const std::string& in : inputs) {
+        std::vector<std::string> outputs;
+        if (!p.render_each.empty()) outputs.push_back((fs::path(p.render_each) / (input_name(in) + ".png")).string());
+        if (!p.export_each.empty()) {
+            outputs.push_back(each_path(p.export_each, input_name(in)));
+            if (file_extension(outputs.back()) == ".gltf") outputs.push_back(gltf_bin_path(outputs.back()));
+        }
+        for (const std::string& out : outputs) {
+            struct stat st {};
+            if (::stat(out.c_str(), &st) == 0 && input_files.count({st.st_dev, st.st_ino}))
+                throw InputError(out + ": is also an input; writing it would destroy the input (choose another folder)");
+        }
+    }
 }
 
 // The inputs' names as the sheet captions them, minus the prefix all share ("dataset-1_").
@@ -123,29 +147,47 @@ std::vector<std::string> caption_names(const std::vector<std::string>& inputs) {
     return names;
 }
 
-// The contact sheet: cells in reading order with a dark gap between them, an empty cell where an
-// input failed.
-Image compose_sheet(const std::vector<Image>& cells, int columns, int cell_w, int cell_h) {
-    constexpr int kGap = 2;
-    const int rows = (static_cast<int>(cells.size()) + columns - 1) / columns;
-    Image sheet;
-    sheet.width = columns * (cell_w + kGap) - kGap;
-    sheet.height = rows * (cell_h + kGap) - kGap;
-    sheet.rgb.assign(static_cast<size_t>(sheet.width) * sheet.height * 3, 48);
-    for (size_t i = 0; i < cells.size(); ++i) {
-        const Image& c = cells[i];
-        if (c.width != cell_w || c.height != cell_h) continue;
-        const int x0 = static_cast<int>(i) % columns * (cell_w + kGap), y0 = static_cast<int>(i) / columns * (cell_h + kGap);
-        for (int y = 0; y < cell_h; ++y)
-            std::copy_n(&c.rgb[static_cast<size_t>(y) * cell_w * 3], cell_w * 3,
-                        &sheet.rgb[(static_cast<size_t>(y0 + y) * sheet.width + x0) * 3]);
-    }
-    return sheet;
-}
+// The contact sheet: one cell per input in reading order with a dark gap between them, filled as
+// the inputs are rendered; a cell stays empty where an input failed.
+class ContactSheet {
+public:
+    static constexpr int kGap = 2;
+    // Larger sheets are refused before any work (PNG encoding holds the image twice).
+    static constexpr double kMaxBytes = 1024.0 * 1024 * 1024;
 
-// One input: its outputs in one transaction; the sheet's cell into `cell`.
-void process_input(const std::string& path, const std::string& caption, const CliParams& p, const CliParams& cell_params,
-                   HeadlessRenderer* renderer, Image* cell) {
+    ContactSheet(int cells, int columns_wanted, int cell_w, int cell_h) : cell_w_(cell_w), cell_h_(cell_h) {
+        const int fit = std::max(1, 8192 / (cell_w + kGap));  // PNG viewers cope with 8k-pixel rows
+        columns_ = columns_wanted > 0 ? columns_wanted : std::min(fit, static_cast<int>(std::ceil(std::sqrt(cells))));
+        columns_ = std::max(1, std::min(columns_, cells));
+        const int rows = (cells + columns_ - 1) / columns_;
+        const double bytes = 3.0 * (columns_ * (cell_w + kGap) - kGap) * (rows * (cell_h + kGap) - kGap);
+        if (bytes > kMaxBytes)
+            throw InputError(format("--contact-sheet: %d cells of %dx%d in %d columns make a %.0f MB image, more than %.0f MB; "
+                                    "give fewer inputs, a smaller --size or more --sheet-columns",
+                                    cells, cell_w, cell_h, columns_, bytes / 1048576.0, kMaxBytes / 1048576.0));
+        rows_ = rows;
+    }
+    void allocate() {
+        image_.width = columns_ * (cell_w_ + kGap) - kGap;
+        image_.height = rows_ * (cell_h_ + kGap) - kGap;
+        image_.rgb.assign(static_cast<size_t>(image_.width) * image_.height * 3, 48);
+    }
+    void place(int index, const Image& cell) {
+        const int x0 = index % columns_ * (cell_w_ + kGap), y0 = index / columns_ * (cell_h_ + kGap);
+        for (int y = 0; y < cell_h_; ++y)
+            std::copy_n(&cell.rgb[static_cast<size_t>(y) * cell_w_ * 3], cell_w_ * 3,
+                        &image_.rgb[(static_cast<size_t>(y0 + y) * image_.width + x0) * 3]);
+    }
+    const Image& image() const { return image_; }
+
+private:
+    int cell_w_, cell_h_, columns_ = 1, rows_ = 1;
+    Image image_;
+};
+
+// One input: its outputs in one transaction; its cell into the sheet (cell `index`).
+void process_input(const std::string& path, int index, const std::string& caption, const CliParams& p,
+                   const CliParams& cell_params, HeadlessRenderer* renderer, ContactSheet* sheet) {
     ImportOptions import_options;
     import_options.mapping_path = p.bvh_mapping;
     Motion m = load_motion_file(path, import_options);
@@ -156,12 +198,14 @@ void process_input(const std::string& path, const std::string& caption, const Cl
     if (!p.render_each.empty()) write_png((fs::path(p.render_each) / (name + ".png")).string(), render_still(*renderer, still_scene({m}, p), p));
     if (!p.export_each.empty())
         export_motions_to_file(each_path(p.export_each, name), {m}, ExportFileOptions{p.export_features, p.exact, p.fps_out});
-    if (!p.contact_sheet.empty()) {
+    Image cell;
+    if (sheet) {
         Scene scene = still_scene({m}, cell_params);
         scene.options.caption = caption;
-        *cell = render_still(*renderer, scene, cell_params);
+        cell = render_still(*renderer, scene, cell_params);
     }
     outputs.commit();
+    if (sheet) sheet->place(index, cell);
 }
 
 }  // namespace
@@ -195,6 +239,10 @@ int run_bulk(const CliParams& p) {
         cell_params.width = 320;
         cell_params.height = 180;
     }
+    std::unique_ptr<ContactSheet> sheet;
+    if (!p.contact_sheet.empty())
+        sheet = std::make_unique<ContactSheet>(static_cast<int>(inputs.size()), p.sheet_columns, cell_params.width,
+                                               cell_params.height);
     {
         // The output folders, then the export's checks that need them; a failed check removes
         // the folders it created.
@@ -208,16 +256,16 @@ int run_bulk(const CliParams& p) {
         folders.commit();
     }
     std::unique_ptr<HeadlessRenderer> renderer;
-    if (!p.render_each.empty() || !p.contact_sheet.empty()) renderer = std::make_unique<HeadlessRenderer>();
+    if (!p.render_each.empty() || sheet) renderer = std::make_unique<HeadlessRenderer>();
+    if (sheet) sheet->allocate();
 
-    std::vector<Image> cells(p.contact_sheet.empty() ? 0 : inputs.size());
     const std::vector<std::string> captions = caption_names(inputs);
     Progress progress(static_cast<int>(inputs.size()));
     bool other_failure = false;
     for (size_t i = 0; i < inputs.size(); ++i) {
         bool ok = true;
         try {
-            process_input(inputs[i], captions[i], p, cell_params, renderer.get(), cells.empty() ? nullptr : &cells[i]);
+            process_input(inputs[i], static_cast<int>(i), captions[i], p, cell_params, renderer.get(), sheet.get());
         } catch (const InputError& e) {
             std::fprintf(stderr, "%stemos-viz: %s: %s\n", ::isatty(2) ? "\n" : "", inputs[i].c_str(), e.what());
             ok = false;
@@ -229,13 +277,10 @@ int run_bulk(const CliParams& p) {
         progress.step(ok);
     }
     // A sheet of nothing but failures would only hide the messages.
-    if (!p.contact_sheet.empty() && progress.failed() < static_cast<int>(inputs.size())) {
-        const int n = static_cast<int>(inputs.size());
-        const int fit = std::max(1, 8192 / (cell_params.width + 2));  // PNG viewers cope with 8k rows
-        const int columns = p.sheet_columns > 0 ? p.sheet_columns : std::min(fit, static_cast<int>(std::ceil(std::sqrt(n))));
-        OutputTransaction sheet;
-        write_png(p.contact_sheet, compose_sheet(cells, columns, cell_params.width, cell_params.height));
-        sheet.commit();
+    if (sheet && progress.failed() < static_cast<int>(inputs.size())) {
+        OutputTransaction output;
+        write_png(p.contact_sheet, sheet->image());
+        output.commit();
     }
     progress.finish();
     if (progress.failed() == 0) return 0;

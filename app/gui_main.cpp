@@ -2,6 +2,7 @@
 // Built without the window (TEMOS_VIZ_BUILD_GUI=OFF), it says so and points to --headless.
 #include <stdexcept>
 
+#include "app/commands.h"
 #include "app/model_commands.h"
 #include "motion/error.h"
 
@@ -18,7 +19,7 @@ namespace {
 GuiStart gui_start(const CliParams& p) {
     GuiStart s;
     s.model_dir = p.model_dir;
-    s.motion_files = p.motion_files;
+    s.motion_files = expand_motion_inputs(p.motion_files);  // a folder: its motion files
     s.texts = p.texts;
     s.interpolate = p.interpolate;
     s.samples = p.samples;

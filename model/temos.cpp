@@ -355,7 +355,7 @@ std::vector<Motion> Temos::decode(const std::vector<std::vector<float>>& latents
     return impl_->to_motions(impl_->decode_normalised(latents, frames), frames);
 }
 
-Generation Temos::generate(const std::string& text, const GenerateOptions& o) {
+Generation Temos::generate(const std::string& text, const GenerateOptions& o, const std::function<bool()>& cancelled) {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     impl_->set_threads();
     if (o.samples < 1 || o.samples > kTemosMaxSamples)
@@ -364,6 +364,7 @@ Generation Temos::generate(const std::string& text, const GenerateOptions& o) {
         throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
     Generation g;
     g.text = impl_->encode_one(text);
+    if (cancelled && cancelled()) return g;
     SampleOptions so = o;
     if (so.mean) so.samples = 1;  // z = mu: every sample would be the same motion
     g.latents = sample_latents(g.text.latent, so);

@@ -27,6 +27,7 @@
 //   std::vector<tv::Motion> motions = model->generate("a person walks forward", opt).motions;
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -185,8 +186,11 @@ public:
     // Latents -> motions (features un-normalised, inverse rifke), 12.5 fps, TEMOS frame.
     std::vector<Motion> decode(const std::vector<std::vector<float>>& latents, int frames);
 
-    // Text -> N motions (text encoded once, one decoder pass).
-    Generation generate(const std::string& text, const GenerateOptions& options);
+    // Text -> N motions (text encoded once, one decoder pass). `cancelled` (optional) is asked
+    // between encoding and decoding; when it says true, the result has no latents and no motions
+    // (the window's worker drops a generation that a newer one superseded).
+    Generation generate(const std::string& text, const GenerateOptions& options,
+                        const std::function<bool()>& cancelled = {});
     // The text or motion encoder on one interpolation end.
     LatentGaussian encode_endpoint(const LatentEndpoint& end);
     // The latents at `alphas` between two encoded ends (means, or both sampled with one eps).

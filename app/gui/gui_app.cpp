@@ -218,7 +218,7 @@ struct GuiApp::Impl {
         }
         case Kind::kGenerated: s.awaiting_first_frame = true; break;
         case Kind::kInterpolated:
-            if (e.motions == 1) s.interp.requested_alpha = -1;
+            s.interp.requested_alpha = -1;
             // A strip is read as a row of its own.
             if (e.motions > 1) s.view.options.layout = SceneLayout::kRow;
             s.interp.status = s.show_timings() && !e.cached ? e.message + format(" in %.0f ms", e.seconds * 1000.0) : e.message;

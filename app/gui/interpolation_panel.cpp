@@ -48,6 +48,7 @@ void request(GuiState& s, std::vector<double> alphas) {
         r.options = interpolation_options(s);
     } catch (const InputError& e) {
         s.interp.status = e.what();
+        s.interp.requested_alpha = -1;
         return;
     }
     s.session.interpolate(r);

@@ -57,7 +57,10 @@ void ScriptRunner::sweep_step() {
 }
 
 void ScriptRunner::on_event(const SessionEvent& e) {
-    if (e.kind == SessionEvent::Kind::kInterpolated && s_.sweep.remaining > 0) sweep_step();
+    if (s_.sweep.remaining <= 0) return;
+    if (e.kind == SessionEvent::Kind::kInterpolated) sweep_step();
+    // A failed step ends the sweep (the failure itself fails the script), instead of a timeout.
+    if (e.kind == SessionEvent::Kind::kFailed && e.lane == Lane::kInterpolation) s_.sweep.remaining = 0;
 }
 
 void ScriptRunner::tick() {

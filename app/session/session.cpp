@@ -65,6 +65,8 @@ std::set<std::string> normalised_words(const std::vector<std::string>& words) {
 struct Session::Result {
     SessionEvent::Kind kind = SessionEvent::Kind::kFailed;
     double seconds = 0;
+    std::uint64_t model_generation = 0;  // model_generation_ when the request was made
+    std::uint64_t interp_request = 0;    // kInterpolated: interp_request_ when it was made
     ModelInfo model;                     // kModelLoaded
     PromptRequest prompt;                // kGenerated
     Generation generation;               // kGenerated
@@ -84,10 +86,12 @@ Session::Session(int threads) : threads_(threads) {}
 Session::~Session() = default;
 
 void Session::submit(Lane lane, const std::string& label, std::function<Result(const JobContext&)> job) {
-    worker_.submit(lane, label, [this, job](const JobContext& ctx) -> ApplyFn {
+    const std::uint64_t generation = model_generation_;
+    worker_.submit(lane, label, [this, job, generation](const JobContext& ctx) -> ApplyFn {
         const double t0 = now_seconds();
         auto result = std::make_shared<Result>(job(ctx));
         result->seconds = now_seconds() - t0;
+        result->model_generation = generation;
         // Runs on the UI thread, inside poll(): hands the typed result over to apply().
         return [this, result] { finished_.push_back(result); };
     });
@@ -97,6 +101,7 @@ bool Session::has_model_or_loading() const { return model_.ready || worker_.late
 
 void Session::load_model(const std::string& dir) {
     model_.load_error.clear();
+    ++model_generation_;
     auto holder = worker_model_;
     const int threads = threads_;
     submit(Lane::kModel, "loading model", [holder, dir, threads](const JobContext& ctx) {
@@ -120,7 +125,8 @@ void Session::load_model(const std::string& dir) {
         const std::vector<std::string>& texts =
             info.references_from_bundle ? cfg.texts.reference_sentences : kit_reference_sentences();
         for (const EncodedText& e : model->encode_texts(texts)) info.references.push_back({e.text, e.latent.mu});
-        *holder = std::move(model);
+        // A newer load is queued: this model is never shown, so the worker must not use it either.
+        if (!ctx.superseded()) *holder = std::move(model);
         return r;
     });
 }
@@ -152,7 +158,7 @@ void Session::generate(const PromptRequest& request) {
         Result r;
         r.kind = SessionEvent::Kind::kGenerated;
         r.prompt = request;
-        r.generation = (*holder)->generate(request.text, o);
+        r.generation = (*holder)->generate(request.text, o, [&ctx] { return ctx.superseded(); });
         r.unknown_words = normalised_words(r.generation.text.tokens.unknown_words);
         return r;
     });
@@ -172,7 +178,9 @@ void Session::tokenize(const std::string& text) {
 }
 
 void Session::interpolate(const InterpolateRequest& request) {
-    if (request.alphas.size() == 1) {
+    const std::uint64_t id = ++interp_request_;
+    const bool memo_valid = loaded_generation_ == model_generation_;
+    if (memo_valid && request.alphas.size() == 1) {
         const LatentGaussian* ea = interp_cache_.find_encoding(request.a);
         const LatentGaussian* eb = interp_cache_.find_encoding(request.b);
         const Motion* m = interp_cache_.find_decoded(request.a, request.b, request.options, request.alphas[0]);
@@ -190,16 +198,19 @@ void Session::interpolate(const InterpolateRequest& request) {
     }
     // Ends already encoded are not encoded again: copies of their encodings go with the job.
     std::optional<LatentGaussian> cached_a, cached_b;
-    if (const LatentGaussian* ea = interp_cache_.find_encoding(request.a)) cached_a = *ea;
-    if (const LatentGaussian* eb = interp_cache_.find_encoding(request.b)) cached_b = *eb;
+    if (memo_valid) {
+        if (const LatentGaussian* ea = interp_cache_.find_encoding(request.a)) cached_a = *ea;
+        if (const LatentGaussian* eb = interp_cache_.find_encoding(request.b)) cached_b = *eb;
+    }
     auto holder = worker_model_;
     const std::string label = request.alphas.size() == 1 ? format("interpolating at %.2f", request.alphas[0])
                                                          : format("decoding a strip of %d", static_cast<int>(request.alphas.size()));
-    submit(Lane::kInterpolation, label, [holder, request, cached_a, cached_b](const JobContext& ctx) {
+    submit(Lane::kInterpolation, label, [holder, request, cached_a, cached_b, id](const JobContext& ctx) {
         if (!*holder) throw std::runtime_error("no model loaded");
         Temos& model = **holder;
         Result r;
         r.kind = SessionEvent::Kind::kInterpolated;
+        r.interp_request = id;
         r.interpolation = request;
         r.end_a = cached_a ? *cached_a : model.encode_endpoint(request.a);
         r.end_b = cached_b ? *cached_b : model.encode_endpoint(request.b);
@@ -265,6 +276,7 @@ void Session::apply(Result& r, std::vector<SessionEvent>& events) {
     switch (r.kind) {
     case SessionEvent::Kind::kModelLoaded:
         model_ = std::move(r.model);
+        loaded_generation_ = r.model_generation;
         interp_cache_.clear();
         // Latents of another model live in another space: off the map.
         for (int i = 0; i < samples_.size(); ++i) samples_[i].latent.clear();
@@ -287,11 +299,14 @@ void Session::apply(Result& r, std::vector<SessionEvent>& events) {
         e.text = r.text;
         break;
     case SessionEvent::Kind::kInterpolated: {
+        if (r.interp_request != interp_request_) return;  // a newer request was answered already
         const InterpolateRequest& q = r.interpolation;
-        interp_cache_.store_encoding(q.a, r.end_a);
-        interp_cache_.store_encoding(q.b, r.end_b);
-        for (size_t i = 0; i < r.decoded.motions.size(); ++i)
-            interp_cache_.store_decoded(q.a, q.b, q.options, r.decoded.alphas[i], r.decoded.motions[i]);
+        if (r.model_generation == model_generation_ && loaded_generation_ == model_generation_) {
+            interp_cache_.store_encoding(q.a, r.end_a);
+            interp_cache_.store_encoding(q.b, r.end_b);
+            for (size_t i = 0; i < r.decoded.motions.size(); ++i)
+                interp_cache_.store_decoded(q.a, q.b, q.options, r.decoded.alphas[i], r.decoded.motions[i]);
+        }
         e.motions = static_cast<int>(r.decoded.motions.size());
         samples_.replace(SampleOrigin::kInterpolation, std::move(r.decoded.motions), std::move(r.decoded.latents));
         if (e.motions > 1) {
@@ -331,16 +346,24 @@ std::vector<SessionEvent> Session::poll() {
     for (Completion& c : worker_.take_completed()) {
         if (!c.error.empty()) {
             if (c.lane == Lane::kModel) {
-                model_.ready = false;
-                model_.load_error = c.error;  // the window shows it until the next load
+                // The worker keeps the model it had (if any), and so does the UI: ready stays as
+                // it was, the error is shown until the next load.
+                model_.load_error = c.error;
+                loaded_generation_ = model_generation_;
             }
             SessionEvent e = event_of(SessionEvent::Kind::kFailed, c.label + ": " + c.error);
             e.lane = c.lane;
             events.push_back(e);
             continue;
         }
-        c.apply();
-        for (auto& r : finished_) apply(*r, events);
+        try {
+            c.apply();
+            for (auto& r : finished_) apply(*r, events);
+        } catch (const std::exception& e) {
+            SessionEvent failed = event_of(SessionEvent::Kind::kFailed, c.label + ": " + e.what());
+            failed.lane = c.lane;
+            events.push_back(failed);
+        }
         finished_.clear();
     }
     return events;

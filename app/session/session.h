@@ -21,6 +21,7 @@
 //   for (const tv::SessionEvent& e : s.poll()) ...;   // the samples are in s.samples()
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <set>
 #include <string>
@@ -127,8 +128,14 @@ private:
     void apply(Result& result, std::vector<SessionEvent>& events);
 
     int threads_;
-    RequestWorker worker_;
     std::shared_ptr<std::unique_ptr<Temos>> worker_model_ = std::make_shared<std::unique_ptr<Temos>>();
+    // Which model a result belongs to: bumped by every load_model; loaded_generation_ is the one
+    // the worker holds as far as the UI thread knows. While they differ a load is pending, and the
+    // interpolation memo (of the old model's latents) is neither read nor filled.
+    std::uint64_t model_generation_ = 0, loaded_generation_ = 0;
+    // The newest interpolation request: an older one's result (still decoding when the slider moved
+    // to an alpha served from the memo) is dropped.
+    std::uint64_t interp_request_ = 0;
     ModelInfo model_;
     SampleSet samples_;
     Timeline timeline_;
@@ -138,6 +145,8 @@ private:
     std::string tokens_for_;
     std::vector<std::shared_ptr<Result>> finished_;  // results the worker handed back
     std::vector<SessionEvent> pending_events_;       // events of requests refused at once
+    // Last: destroyed first, so its thread is gone before the state above.
+    RequestWorker worker_;
 };
 
 }  // namespace tv

@@ -35,11 +35,18 @@ RequestWorker::~RequestWorker() {
     thread_.join();
 }
 
+bool lane_supersedes(Lane lane) { return lane != Lane::kImport && lane != Lane::kExport; }
+
 std::uint64_t RequestWorker::submit(Lane lane, const std::string& label, JobFn job) {
     std::uint64_t id;
     {
         std::lock_guard<std::mutex> lock(mutex_);
         id = next_id_++;
+        if (!lane_supersedes(lane)) {
+            queue_.push_back(Job{id, lane, label, std::move(job)});
+            cv_.notify_all();
+            return id;
+        }
         bool found = false;
         for (auto& [l, newest] : latest_)
             if (l == lane) {

@@ -1,9 +1,11 @@
 // request_worker.h: the one background thread that runs model work (loading, generation, encoding,
 // decoding) so the window never waits on it.
 //
-// Requests belong to a lane (Lane below: model loading, generation, interpolation, ...). Within a lane a newer request
-// supersedes an older one: a request still queued is dropped unrun, and one already running is told
-// through JobContext::superseded() (long jobs check it between steps) and its result is discarded.
+// Requests belong to a lane (Lane below: model loading, generation, interpolation, ...). Within a
+// lane a newer request supersedes an older one: a request still queued is dropped unrun, and one
+// already running is told through JobContext::superseded() (long jobs check it between steps) and
+// its result is discarded. Imports and exports are the exception (lane_supersedes): every one of
+// them counts, so three files dropped on the window are three imports.
 // Lanes do not supersede each other, so dragging the interpolation slider never cancels a generation.
 // Jobs run one at a time in submission order, since the model is not safe to call concurrently.
 //
@@ -25,8 +27,10 @@
 
 namespace tv {
 
-// The kinds of request; one of each kind is worth running at a time.
+// The kinds of request.
 enum class Lane { kModel, kGenerate, kTokens, kInterpolation, kLatent, kImport, kExport };
+// Whether a newer request of the lane supersedes the older ones (all but imports and exports).
+bool lane_supersedes(Lane lane);
 
 class JobContext {
 public:

@@ -17,15 +17,6 @@ namespace fs = std::filesystem;
 namespace tv {
 namespace {
 
-std::string listing(const std::string& dir) {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    std::string out;
-    for (const std::string& n : names) out += n + "\n";
-    return out;
-}
-
 class CliBulk : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -49,8 +40,8 @@ TEST_F(CliBulk, EveryInputGetsItsOutputsAndTheSheetHasACellEach) {
         << log;
     EXPECT_NE(log.find("bulk: 3 inputs"), std::string::npos) << log;
     EXPECT_NE(log.find("0 failed"), std::string::npos) << log;
-    EXPECT_EQ(listing(dir + "/stills"), "set_walk_a.png\nset_walk_b.png\nset_walk_c.png\n");
-    EXPECT_EQ(listing(dir + "/bvh"), "set_walk_a.bvh\nset_walk_b.bvh\nset_walk_c.bvh\n");
+    EXPECT_EQ(test::listing(dir + "/stills"), "set_walk_a.png\nset_walk_b.png\nset_walk_c.png\n");
+    EXPECT_EQ(test::listing(dir + "/bvh"), "set_walk_a.bvh\nset_walk_b.bvh\nset_walk_c.bvh\n");
     const Image still = decode_png(read_file(dir + "/stills/set_walk_b.png"), "still");
     EXPECT_EQ(still.width, 160);
     EXPECT_EQ(still.height, 90);
@@ -88,9 +79,9 @@ TEST_F(CliBulk, ABadInputIsNamedAndTheOthersAreStillWritten) {
         << log;
     EXPECT_NE(log.find("set_broken.npy:"), std::string::npos) << log;
     EXPECT_NE(log.find("1 of 4 inputs failed"), std::string::npos) << log;
-    EXPECT_EQ(listing(dir + "/stills"), "set_walk_a.png\nset_walk_b.png\nset_walk_c.png\n");
+    EXPECT_EQ(test::listing(dir + "/stills"), "set_walk_a.png\nset_walk_b.png\nset_walk_c.png\n");
     EXPECT_TRUE(fs::exists(dir + "/sheet.png"));
-    EXPECT_EQ(listing(dir), "clips\nsheet.png\nstills\n") << "no temporaries";
+    EXPECT_EQ(test::listing(dir), "clips\nsheet.png\nstills\n") << "no temporaries";
 }
 
 TEST_F(CliBulk, RequestsThatCannotWorkExitTwoAndWriteNothing) {
@@ -105,7 +96,12 @@ TEST_F(CliBulk, RequestsThatCannotWorkExitTwoAndWriteNothing) {
     EXPECT_EQ(test::run_headless("--motion " + dir + "/stills --contact-sheet " + dir + "/s.png", &log), 2);
     EXPECT_EQ(test::run_headless("--motion " + clips + " --contact-sheet " + dir + "/s.jpg", &log), 2);
     EXPECT_NE(log.find("expected a .png"), std::string::npos) << log;
-    EXPECT_EQ(listing(dir), "clips\nother\n");
+    EXPECT_EQ(test::run_headless("--motion " + clips + " --export-each " + clips + "/{name}.npy", &log), 2);
+    EXPECT_NE(log.find("is also an input"), std::string::npos) << log;
+    EXPECT_EQ(test::run_headless("--motion " + clips + " --export-each " + dir + "/{name}/m.glb", &log), 2);
+    EXPECT_NE(log.find("only stand in the file name"), std::string::npos) << log;
+    EXPECT_EQ(test::listing(dir), "clips\nother\n");
+    EXPECT_EQ(test::listing(clips), "notes.txt\nset_walk_a.npy\nset_walk_b.npy\nset_walk_c.npy\n") << "the inputs are untouched";
 }
 
 }  // namespace

@@ -47,6 +47,7 @@ TEST(CliLazyModel, TheWindowDoesNotLoadTheTrainer) {
     const int rc = test::run_command("XDG_CONFIG_HOME=" + dir + " LD_DEBUG=libs xvfb-run -a " + test::kBinary +
                                          " --gui-script " + dir + "/s.script 2>&1",
                                      &log);
+    if (rc == 2 && log.find("this build has no window") != std::string::npos) GTEST_SKIP() << "skipped: built without the window";
     ASSERT_EQ(rc, 0) << log.substr(log.size() > 3000 ? log.size() - 3000 : 0);
     EXPECT_NE(log.find("libtemos-viz-model.so"), std::string::npos) << "the window runs in the model library";
     EXPECT_EQ(log.find("libtemos-viz-train.so"), std::string::npos) << "the window loaded the trainer";

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "motion/file_io.h"
+#include "tests/app/cli_support.h"
 #include "tests/test_support.h"
 
 namespace fs = std::filesystem;
@@ -17,16 +18,6 @@ namespace tv {
 namespace {
 
 const std::string kBin = TEMOS_VIZ_BINARY;
-
-// Names in `dir` (hidden ones too), sorted, one per line.
-std::string listing(const std::string& dir) {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    std::string out;
-    for (const std::string& n : names) out += n + "\n";
-    return out;
-}
 
 class CliRobustOutputs : public ::testing::Test {
 protected:
@@ -60,7 +51,7 @@ TEST_F(CliRobustOutputs, ALateFailureWritesNoneOfTheOutputs) {
     EXPECT_NE(log.find("--frame 9999: out of range"), std::string::npos) << log;
     EXPECT_EQ(read_file(dir + "/ok.npy"), "older file");
     EXPECT_FALSE(fs::exists(dir + "/still.png"));
-    EXPECT_EQ(listing(dir), "ok.npy\nwalk.npy\n");  // no temporaries
+    EXPECT_EQ(test::listing(dir), "ok.npy\nwalk.npy\n");  // no temporaries
 }
 
 TEST_F(CliRobustOutputs, AFullDiskKeepsEveryExistingSampleAndLeavesNoTemporaries) {
@@ -100,7 +91,7 @@ TEST_F(CliRobustOutputs, SigtermDuringFramesRemovesWhatTheRunWrote) {
     test::run_command("sh -c '" + script + "'", &log);
     EXPECT_NE(log.find("rc=143"), std::string::npos) << log;  // killed by SIGTERM, as without cleanup
     EXPECT_FALSE(fs::exists(frames)) << log;
-    EXPECT_EQ(listing(dir), "walk.npy\nwalk200.npy\n");
+    EXPECT_EQ(test::listing(dir), "walk.npy\nwalk200.npy\n");
 }
 
 }  // namespace

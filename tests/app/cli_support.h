@@ -3,7 +3,10 @@
 // and a motion written as the official sampling scripts write it.
 #pragma once
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "motion/motion.h"
 #include "motion/npy.h"
@@ -23,6 +26,16 @@ inline int run_headless(const std::string& args, std::string* output = nullptr) 
 // Runs `temos-viz ARGS` with a time limit, so that a hang fails the test instead of blocking it.
 inline int run_cli_within(int seconds, const std::string& args, std::string* output) {
     return run_command("timeout " + std::to_string(seconds) + " " + kBinary + " " + args, output);
+}
+
+// Names in `dir` (hidden ones too), sorted, one per line: what a command left behind.
+inline std::string listing(const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    std::string out;
+    for (const std::string& n : names) out += n + "\n";
+    return out;
 }
 
 // Writes dir/name as the official sampling scripts write a motion: [T,21,3] float64 at 100 fps

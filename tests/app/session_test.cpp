@@ -174,6 +174,42 @@ TEST_F(SessionTest, StripsHideTheOtherSamplesAndModelSwapsClearLatents) {
     EXPECT_EQ(s.interpolation_cache().encodings(), 0);
 }
 
+TEST_F(SessionTest, AStaleDecodeDoesNotReplaceAnAlphaServedFromTheMemo) {
+    Session s;
+    load(s, model_);
+    InterpolateRequest q;
+    q.a = LatentEndpoint::from_text("a person walks");
+    q.b = LatentEndpoint::from_text("a person runs");
+    q.alphas = {0.0, 0.5, 1.0};
+    s.interpolate(q);
+    run_until_idle(s);
+    const Motion half = samples_of(s, SampleOrigin::kInterpolation)[1];
+    // The slider: 0.3 goes to the worker, then back to 0.5, which the memo answers at once.
+    q.alphas = {0.3};
+    s.interpolate(q);
+    q.alphas = {0.5};
+    s.interpolate(q);
+    const std::vector<SessionEvent> events = run_until_idle(s);
+    ASSERT_EQ(events.size(), 1u) << "the 0.3 result arrives after 0.5 was shown and is dropped";
+    EXPECT_TRUE(events[0].cached);
+    expect_identical(samples_of(s, SampleOrigin::kInterpolation), {half});
+}
+
+TEST_F(SessionTest, SeveralImportsAreSeveralSamples) {
+    const std::string dir = test::make_temp_dir("session_imports");
+    CliParams p;
+    p.model_dir = model_;
+    p.texts = {"a person walks forward"};
+    p.samples = 3;
+    export_motions_to_file(dir + "/walk.bvh", generate_motions(p), ExportFileOptions{});  // walk_0..2.bvh
+    Session s;
+    load(s, model_);
+    for (int i = 0; i < 3; ++i) s.import_motion(dir + "/walk_" + std::to_string(i) + ".bvh");
+    const std::vector<SessionEvent> events = run_until_idle(s);
+    EXPECT_EQ(events.size(), 3u);
+    EXPECT_EQ(s.samples().count(SampleOrigin::kImported), 3) << "a newer import must not supersede an older one";
+}
+
 TEST(Session, RefusedRequestsComeBackAsMessages) {
     Session s;
     PromptRequest r;

@@ -239,9 +239,39 @@ void DistilBertImpl::set_bf16(bool on) {
     bf16_ = on;
 }
 
+void DistilBertImpl::pack_weights() {
+    packed_ = true;
+    for (Block& b : blocks_)
+        for (const torch::nn::Linear* lin : {&b.q, &b.k, &b.v, &b.out, &b.lin1, &b.lin2}) {
+            const torch::Tensor& w = (*lin)->weight;
+            if (!SkinnyLinear::usable(static_cast<int>(w.size(0))) || w.scalar_type() != torch::kFloat32) {
+                b.packed.clear();
+                break;
+            }
+            const torch::Tensor wc = w.contiguous(), bc = (*lin)->bias.contiguous();
+            b.packed.push_back(std::make_shared<SkinnyLinear>(wc.data_ptr<float>(), bc.data_ptr<float>(),
+                                                              static_cast<int>(w.size(0)), static_cast<int>(w.size(1))));
+        }
+}
+
+torch::Tensor DistilBertImpl::project(const torch::Tensor& x, const torch::nn::Linear& lin,
+                                      const std::shared_ptr<SkinnyLinear>& packed) const {
+    const int64_t rows = x.numel() / x.size(-1);
+    if (!packed || rows > SkinnyLinear::kMaxRows || x.scalar_type() != torch::kFloat32 ||
+        lin->weight.scalar_type() != torch::kFloat32)
+        return linear_any(x, lin);
+    const torch::Tensor xc = x.contiguous();
+    std::vector<int64_t> sizes = x.sizes().vec();
+    sizes.back() = packed->out();
+    torch::Tensor y = torch::empty(sizes, x.options());
+    packed->apply(xc.data_ptr<float>(), static_cast<int>(rows), y.data_ptr<float>());
+    return y;
+}
+
 torch::Tensor DistilBertImpl::forward(const torch::Tensor& ids, const torch::Tensor& valid) {
     // Frozen backbone: no dropout, no gradients, whatever the parent's mode.
     torch::NoGradGuard no_grad;
+    if (!packed_ && !bf16_) pack_weights();
     const int64_t B = ids.size(0), L = ids.size(1), H = arch_.num_heads, hd = arch_.dim / arch_.num_heads;
     TORCH_CHECK(L <= arch_.max_positions, "DistilBERT accepts at most ", arch_.max_positions, " tokens");
     auto positions = torch::arange(L, ids.options().dtype(torch::kInt64));
@@ -251,16 +281,17 @@ torch::Tensor DistilBertImpl::forward(const torch::Tensor& ids, const torch::Ten
     const double scale = 1.0 / std::sqrt(static_cast<double>(hd));
     for (auto& b : blocks_) {
         auto heads_of = [&](const torch::Tensor& t) { return t.view({B, L, H, hd}).transpose(1, 2); };
-        auto q = heads_of(linear_any(x, b.q) * scale);
-        auto k = heads_of(linear_any(x, b.k));
-        auto v = heads_of(linear_any(x, b.v));
+        auto packed = [&](size_t i) { return b.packed.empty() ? nullptr : b.packed[i]; };
+        auto q = heads_of(project(x, b.q, packed(0)) * scale);
+        auto k = heads_of(project(x, b.k, packed(1)));
+        auto v = heads_of(project(x, b.v, packed(2)));
         auto scores = torch::matmul(q, k.transpose(-2, -1));
         // HF fills with the dtype's lowest value; it equals -inf after softmax unless a whole row
         // is masked, which [CLS] prevents.
         if (key_mask.defined()) scores = scores.masked_fill(key_mask, std::numeric_limits<float>::lowest());
         auto ctx = torch::matmul(torch::softmax(scores, -1), v).transpose(1, 2).reshape({B, L, arch_.dim});
-        x = b.sa_norm(linear_any(ctx, b.out) + x);
-        auto ff = linear_any(torch::gelu(linear_any(x, b.lin1)), b.lin2);
+        x = b.sa_norm(project(ctx, b.out, packed(3)) + x);
+        auto ff = project(torch::gelu(project(x, b.lin1, packed(4))), b.lin2, packed(5));
         x = b.out_norm(ff + x);
     }
     return x;

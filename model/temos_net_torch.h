@@ -25,6 +25,7 @@
 #include <torch/torch.h>
 
 #include "model/bundle.h"
+#include "model/skinny_linear.h"
 #include "model/temos.h"
 #include "model/temos_net.h"
 
@@ -128,12 +129,19 @@ private:
     struct Block {
         torch::nn::Linear q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, lin1{nullptr}, lin2{nullptr};
         torch::nn::LayerNorm sa_norm{nullptr}, out_norm{nullptr};
+        // The same six linears packed for a prompt's few tokens (model/skinny_linear.h), made on
+        // the first fp32 inference (the weights are loaded by then); empty when unusable.
+        std::vector<std::shared_ptr<SkinnyLinear>> packed;
     };
+    // lin(x), through its packed copy when x has few rows, fp32 and no gradient.
+    torch::Tensor project(const torch::Tensor& x, const torch::nn::Linear& lin, const std::shared_ptr<SkinnyLinear>& packed) const;
+    void pack_weights();
     DistilBertConfig arch_;
     torch::nn::Embedding word_{nullptr}, position_{nullptr};
     torch::nn::LayerNorm emb_norm_{nullptr};
     std::vector<Block> blocks_;
     bool bf16_ = false;
+    bool packed_ = false;
 };
 
 // A text-encoder kind: how to build its backbone and its tokenizer. "distilbert" is built in

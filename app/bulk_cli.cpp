@@ -37,22 +37,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-bool is_motion_file(const fs::path& p) {
-    std::string name = p.filename().string();
-    for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const auto ends_with = [&](const std::string& s) { return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0; };
-    return ends_with(".bvh") || ends_with(".npy") || ends_with("_fke.csv");
-}
-
-// What a per-input output is named after: the file name without its motion extension.
-std::string input_name(const std::string& path) {
-    std::string name = fs::path(path).filename().string();
-    for (const std::string ext : {"_fke.csv", ".bvh", ".npy", ".BVH", ".NPY"})
-        if (name.size() > ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0)
-            return name.substr(0, name.size() - ext.size());
-    return name;
-}
-
 std::string each_path(const std::string& pattern, const std::string& name) {
     std::string out = pattern;
     for (size_t at = out.find("{name}"); at != std::string::npos; at = out.find("{name}", at + name.size()))
@@ -113,7 +97,7 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
     }
     std::map<std::string, std::string> by_name;
     for (const std::string& in : inputs) {
-        const auto [it, fresh] = by_name.emplace(input_name(in), in);
+        const auto [it, fresh] = by_name.emplace(motion_file_label(in), in);
         if (!fresh && (!p.render_each.empty() || !p.export_each.empty()))
             throw InputError("--motion: '" + in + "' and '" + it->second + "' have the same name '" + it->first +
                              "', so their outputs would overwrite each other");
@@ -126,9 +110,9 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
     }
     for (const std::string& in : inputs) {
         std::vector<std::string> outputs;
-        if (!p.render_each.empty()) outputs.push_back((fs::path(p.render_each) / (input_name(in) + ".png")).string());
+        if (!p.render_each.empty()) outputs.push_back((fs::path(p.render_each) / (motion_file_label(in) + ".png")).string());
         if (!p.export_each.empty()) {
-            outputs.push_back(each_path(p.export_each, input_name(in)));
+            outputs.push_back(each_path(p.export_each, motion_file_label(in)));
             if (file_extension(outputs.back()) == ".gltf") outputs.push_back(gltf_bin_path(outputs.back()));
         }
         for (const std::string& out : outputs) {
@@ -142,7 +126,7 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
 // The inputs' names as the sheet captions them, minus the prefix all share ("dataset-1_").
 std::vector<std::string> caption_names(const std::vector<std::string>& inputs) {
     std::vector<std::string> names;
-    for (const std::string& in : inputs) names.push_back(input_name(in));
+    for (const std::string& in : inputs) names.push_back(motion_file_label(in));
     drop_shared_prefix(names);
     return names;
 }
@@ -165,11 +149,8 @@ public:
             throw InputError(format("--contact-sheet: %d cells of %dx%d in %d columns make a %.0f MB image, more than %.0f MB; "
                                     "give fewer inputs, a smaller --size or more --sheet-columns",
                                     cells, cell_w, cell_h, columns_, bytes / 1048576.0, kMaxBytes / 1048576.0));
-        rows_ = rows;
-    }
-    void allocate() {
-        image_.width = columns_ * (cell_w_ + kGap) - kGap;
-        image_.height = rows_ * (cell_h_ + kGap) - kGap;
+        image_.width = columns_ * (cell_w + kGap) - kGap;
+        image_.height = rows * (cell_h + kGap) - kGap;
         image_.rgb.assign(static_cast<size_t>(image_.width) * image_.height * 3, 48);
     }
     void place(int index, const Image& cell) {
@@ -181,7 +162,7 @@ public:
     const Image& image() const { return image_; }
 
 private:
-    int cell_w_, cell_h_, columns_ = 1, rows_ = 1;
+    int cell_w_, cell_h_, columns_ = 1;
     Image image_;
 };
 
@@ -193,7 +174,7 @@ void process_input(const std::string& path, int index, const std::string& captio
     Motion m = load_motion_file(path, import_options);
     if (p.clean_feet) m = clean_feet(m);
     if (p.info) std::fputs(format_motion_info(m).c_str(), stdout);
-    const std::string name = input_name(path);
+    const std::string name = motion_file_label(path);
     OutputTransaction outputs;
     if (!p.render_each.empty()) write_png((fs::path(p.render_each) / (name + ".png")).string(), render_still(*renderer, still_scene({m}, p), p));
     if (!p.export_each.empty())
@@ -220,7 +201,7 @@ std::vector<std::string> expand_motion_inputs(const std::vector<std::string>& ar
         }
         std::vector<std::string> files;
         for (const auto& entry : fs::directory_iterator(a, ec))
-            if (entry.is_regular_file(ec) && is_motion_file(entry.path())) files.push_back(entry.path().string());
+            if (entry.is_regular_file(ec) && is_motion_file_name(entry.path().string())) files.push_back(entry.path().string());
         if (ec) throw InputError("--motion: cannot list the folder '" + a + "': " + ec.message());
         if (files.empty()) throw InputError("--motion: the folder '" + a + "' holds no motion files (.bvh, .npy, _fke.csv)");
         std::sort(files.begin(), files.end());
@@ -257,7 +238,6 @@ int run_bulk(const CliParams& p) {
     }
     std::unique_ptr<HeadlessRenderer> renderer;
     if (!p.render_each.empty() || sheet) renderer = std::make_unique<HeadlessRenderer>();
-    if (sheet) sheet->allocate();
 
     const std::vector<std::string> captions = caption_names(inputs);
     Progress progress(static_cast<int>(inputs.size()));

@@ -48,6 +48,16 @@ std::vector<double> interpolation_alphas(int steps) {
     return alphas;
 }
 
+namespace {
+
+// The duration of a generate / interpolate request (the CLI's --duration).
+void check_request_frames(int frames) {
+    if (frames < 1 || frames > kTemosMaxFrames)
+        throw InputError("--duration: " + std::to_string(frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
+}
+
+}  // namespace
+
 struct Temos::Impl {
     ModelBundle bundle;
     TemosArch arch;
@@ -360,8 +370,7 @@ Generation Temos::generate(const std::string& text, const GenerateOptions& o, co
     impl_->set_threads();
     if (o.samples < 1 || o.samples > kTemosMaxSamples)
         throw InputError("--samples: must be 1.." + std::to_string(kTemosMaxSamples) + ", got " + std::to_string(o.samples));
-    if (o.frames < 1 || o.frames > kTemosMaxFrames)
-        throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
+    check_request_frames(o.frames);
     Generation g;
     g.text = impl_->encode_one(text);
     if (cancelled && cancelled()) return g;
@@ -412,8 +421,7 @@ std::vector<std::vector<float>> Temos::interpolation_latents(const LatentGaussia
 Interpolation Temos::interpolate_encoded(const LatentGaussian& a, const LatentGaussian& b, const std::string& name_a,
                                          const std::string& name_b, const std::vector<double>& alphas,
                                          const InterpolationOptions& o) {
-    if (o.frames < 1 || o.frames > kTemosMaxFrames)
-        throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
+    check_request_frames(o.frames);
     Interpolation out;
     out.alphas = alphas;
     out.latents = interpolation_latents(a, b, alphas, o);
@@ -436,8 +444,7 @@ Interpolation Temos::interpolate_encoded(const LatentGaussian& a, const LatentGa
 
 Interpolation Temos::interpolate(const LatentEndpoint& a, const LatentEndpoint& b, const InterpolationOptions& o) {
     const auto alphas = interpolation_alphas(o.steps);
-    if (o.frames < 1 || o.frames > kTemosMaxFrames)
-        throw InputError("--duration: " + std::to_string(o.frames) + " frames is outside 1.." + std::to_string(kTemosMaxFrames));
+    check_request_frames(o.frames);
     const LatentGaussian ga = encode_endpoint(a), gb = encode_endpoint(b);
     return interpolate_encoded(ga, gb, a.name(), b.name(), alphas, o);
 }

@@ -112,10 +112,20 @@ Motion load_motion_file(const std::string& path, const ImportOptions& options) {
     for (const glm::vec3& p : motion.joints)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             throw_input_error(path, 0, "the motion has non-finite joint positions");
-    motion.label = std::filesystem::path(path).stem().string();
-    if (ends_with(lower(motion.label), "_fke")) motion.label.resize(motion.label.size() - 4);
+    motion.label = motion_file_label(path);
     motion.provenance.source = path;
     return motion;
+}
+
+bool is_motion_file_name(const std::string& path) {
+    const std::string ext = file_extension(path);
+    return ext == ".bvh" || ext == ".npy" || ends_with(lower(path), "_fke.csv");
+}
+
+std::string motion_file_label(const std::string& path) {
+    std::string label = std::filesystem::path(path).stem().string();
+    if (ends_with(lower(label), "_fke")) label.resize(label.size() - 4);
+    return label;
 }
 
 }  // namespace tv

@@ -33,4 +33,10 @@ struct ImportOptions {
 Motion load_motion_file(const std::string& path);
 Motion load_motion_file(const std::string& path, const ImportOptions& options);
 
+// Whether load_motion_file reads files of this name (.bvh, .npy, *_fke.csv; any case).
+bool is_motion_file_name(const std::string& path);
+// The label load_motion_file gives the file's motion: the file name without its motion extension
+// ("walk.bvh" -> "walk", "00001_fke.csv" -> "00001").
+std::string motion_file_label(const std::string& path);
+
 }  // namespace tv

@@ -18,9 +18,9 @@ std::string default_file_name(const GuiState& s, const std::string& ext) {
 
 }  // namespace
 
-void open_import_dialog(GuiState& s) {
-    s.dialog.open_file("import", "Import a motion", s.settings.last_dir, {".bvh", ".npy", "_fke.csv"});
-}
+const std::vector<std::string> kMotionFileTypes = {".bvh", ".npy", "_fke.csv"};
+
+void open_import_dialog(GuiState& s) { s.dialog.open_file("import", "Import a motion", s.settings.last_dir, kMotionFileTypes); }
 
 void open_export_dialog(GuiState& s) {
     s.dialog.save_file("export", "Export selected samples", s.settings.last_dir, default_file_name(s, ".glb"),

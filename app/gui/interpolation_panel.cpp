@@ -13,8 +13,6 @@
 namespace tv {
 namespace {
 
-const std::vector<std::string> kMotionFileTypes = {".bvh", ".npy", "_fke.csv"};
-
 // Everything besides the ends that decides the motion; seed, fact and duration come from the
 // prompt panel. InputError for a duration out of range.
 InterpolationOptions interpolation_options(const GuiState& s) {

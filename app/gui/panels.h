@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <imgui.h>
 
@@ -44,6 +45,7 @@ void interpolate_strip(GuiState& s);     // strip_steps alphas in one batch
 void draw_latent_map(GuiState& s);
 
 // dialogs.cpp: the file dialogs and what their results do.
+extern const std::vector<std::string> kMotionFileTypes;  // what the dialogs offer to import
 void open_import_dialog(GuiState& s);
 void open_export_dialog(GuiState& s);
 void open_snapshot_dialog(GuiState& s);

@@ -1,7 +1,6 @@
 // session.cpp: see session.h.
 #include "app/session/session.h"
 
-#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -15,10 +14,6 @@ namespace fs = std::filesystem;
 
 namespace tv {
 namespace {
-
-double now_seconds() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 // The latent map's sentences when the bundle names none (the converted official model): typical
 // KIT-ML phrasings.
@@ -64,7 +59,7 @@ std::set<std::string> normalised_words(const std::vector<std::string>& words) {
 // What a finished request hands back to the UI thread; which fields are set depends on `kind`.
 struct Session::Result {
     SessionEvent::Kind kind = SessionEvent::Kind::kFailed;
-    double seconds = 0;
+    double seconds = 0;                  // how long the job ran (the worker's Completion::seconds)
     std::uint64_t model_generation = 0;  // model_generation_ when the request was made
     std::uint64_t interp_request = 0;    // kInterpolated: interp_request_ when it was made
     ModelInfo model;                     // kModelLoaded
@@ -88,9 +83,7 @@ Session::~Session() = default;
 void Session::submit(Lane lane, const std::string& label, std::function<Result(const JobContext&)> job) {
     const std::uint64_t generation = model_generation_;
     worker_.submit(lane, label, [this, job, generation](const JobContext& ctx) -> ApplyFn {
-        const double t0 = now_seconds();
         auto result = std::make_shared<Result>(job(ctx));
-        result->seconds = now_seconds() - t0;
         result->model_generation = generation;
         // Runs on the UI thread, inside poll(): hands the typed result over to apply().
         return [this, result] { finished_.push_back(result); };
@@ -358,7 +351,10 @@ std::vector<SessionEvent> Session::poll() {
         }
         try {
             c.apply();
-            for (auto& r : finished_) apply(*r, events);
+            for (auto& r : finished_) {
+                r->seconds = c.seconds;  // the worker's own measure of the job
+                apply(*r, events);
+            }
         } catch (const std::exception& e) {
             SessionEvent failed = event_of(SessionEvent::Kind::kFailed, c.label + ": " + e.what());
             failed.lane = c.lane;

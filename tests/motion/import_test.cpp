@@ -217,3 +217,22 @@ TEST(Import, BadInputNamesTheFile) {
 
 }  // namespace
 }  // namespace tv
+
+namespace tv {
+namespace {
+
+TEST(Import, WhichFileNamesAreMotionsAndTheirLabels) {
+    EXPECT_TRUE(is_motion_file_name("clips/walk.bvh"));
+    EXPECT_TRUE(is_motion_file_name("WALK.BVH"));
+    EXPECT_TRUE(is_motion_file_name("a/b.npy"));
+    EXPECT_TRUE(is_motion_file_name("00001_fke.csv"));
+    EXPECT_FALSE(is_motion_file_name("00001_annotations.json"));
+    EXPECT_FALSE(is_motion_file_name("table.csv"));
+    EXPECT_FALSE(is_motion_file_name("notes.txt"));
+    EXPECT_EQ(motion_file_label("clips/walk.bvh"), "walk");
+    EXPECT_EQ(motion_file_label("kit/00001_fke.csv"), "00001");
+    EXPECT_EQ(motion_file_label("x/run.NPY"), "run");
+}
+
+}  // namespace
+}  // namespace tv

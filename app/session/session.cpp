@@ -111,7 +111,6 @@ void Session::load_model(const std::string& dir) {
         info.kind = text_encoder_kind_name(cfg.text_encoder.kind);
         info.summary = model->summary();
         info.load_seconds = model->load_seconds();
-        info.glove = cfg.text_encoder.kind == TextEncoderKind::kGlove;
         info.references_from_bundle = !cfg.texts.reference_sentences.empty();
         info.training_words = normalised_words(cfg.texts.training_words);
         ctx.set_progress(-1, "encoding reference sentences");
@@ -284,12 +283,10 @@ void Session::apply(Result& r, std::vector<SessionEvent>& events) {
         samples_.replace(SampleOrigin::kGenerated, std::move(r.generation.motions), std::move(r.generation.latents), seeds);
         unknown_words_ = r.unknown_words;
         tokens_for_ = req.text;
-        e.text = req.text;
         break;
     }
     case SessionEvent::Kind::kTokens:
         if (r.text == tokens_for_) unknown_words_ = r.unknown_words;
-        e.text = r.text;
         break;
     case SessionEvent::Kind::kInterpolated: {
         if (r.interp_request != interp_request_) return;  // a newer request was answered already

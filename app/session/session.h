@@ -49,7 +49,6 @@ struct ModelInfo {
     std::string dir, kind, summary;
     std::string load_error;  // why the last load failed ("" while none failed)
     double load_seconds = 0;
-    bool glove = false;
     // The latent map's grey points: the bundle's own reference sentences, else typical KIT-ML ones.
     std::vector<ReferencePoint> references;
     bool references_from_bundle = false;
@@ -68,7 +67,6 @@ struct SessionEvent {
     enum class Kind { kModelLoaded, kGenerated, kInterpolated, kDecoded, kImported, kExported, kTokens, kFailed };
     Kind kind = Kind::kFailed;
     std::string message;   // for the status line: what happened, or the error
-    std::string text;      // kGenerated, kTokens: the prompt
     int motions = 0;       // how many motions arrived
     double seconds = 0;    // how long the worker took
     bool cached = false;   // kInterpolated: served from the memo without the model

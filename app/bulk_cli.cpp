@@ -178,7 +178,7 @@ void process_input(const std::string& path, int index, const std::string& captio
     OutputTransaction outputs;
     if (!p.render_each.empty()) write_png((fs::path(p.render_each) / (name + ".png")).string(), render_still(*renderer, still_scene({m}, p), p));
     if (!p.export_each.empty())
-        export_motions_to_file(each_path(p.export_each, name), {m}, ExportFileOptions{p.export_features, p.exact, p.fps_out});
+        export_motions_to_file(each_path(p.export_each, name), {m}, export_options(p));
     Image cell;
     if (sheet) {
         Scene scene = still_scene({m}, cell_params);
@@ -232,7 +232,7 @@ int run_bulk(const CliParams& p) {
         if (!p.export_each.empty()) {
             const std::string probe = each_path(p.export_each, "x");
             create_output_directories(fs::absolute(probe).parent_path().string());
-            check_export_file_request(probe, ExportFileOptions{p.export_features, p.exact, p.fps_out});
+            check_export_file_request(probe, export_options(p));
         }
         folders.commit();
     }

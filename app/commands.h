@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/cli.h"
+#include "motion/export_file.h"
 #include "motion/motion.h"
 #include "renderer/headless_renderer.h"
 #include "renderer/scene.h"
@@ -22,6 +23,7 @@ int run_headless(const CliParams& params);
 int run_bench_render(const CliParams& params);
 
 // --export FILE, chosen by extension (export_cli.cpp).
+ExportFileOptions export_options(const CliParams& params);  // --features, --exact, --fps-out
 void check_export_request(const CliParams& params);
 void export_motions(const std::vector<Motion>& motions, const CliParams& params);
 

@@ -11,11 +11,12 @@
 #include "motion/motion.h"
 
 namespace tv {
-namespace {
 
 ExportFileOptions export_options(const CliParams& params) {
     return ExportFileOptions{params.export_features, params.exact, params.fps_out};
 }
+
+namespace {
 
 void print_fk_summary(const std::string& path, size_t motions, const std::vector<FkError>& errors, bool exact) {
     double mean = 0.0, max = 0.0;

@@ -236,6 +236,8 @@ std::unique_ptr<Temos> Temos::load(const std::string& dir, const TemosParams& pa
     if (hooks.load_backbone_files) hooks.load_backbone_files(*impl->net->textencoder->text_model, impl->bundle);
     if (params.bf16_text_encoder) impl->net->textencoder->text_model->set_bf16(true);
     if (params.bf16_decoder) impl->net->motiondecoder->set_bf16(true);
+    // This model's weights never change from here on, so packed copies cannot go stale.
+    impl->net->pack_for_inference();
     // The mapping is no longer needed: the weights live in the modules now.
     std::string empty_file(8, '\0');
     empty_file[0] = 2;  // header length 2: "{}"

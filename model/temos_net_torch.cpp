@@ -106,6 +106,34 @@ LatentDistribution encode_tail(const torch::Tensor& x, const torch::Tensor& vali
     return {out.select(1, 0), out.select(1, 1)};
 }
 
+// Float32 contiguous copies of a layer's tensors, alive while its packed copy is built.
+class PackSource {
+public:
+    const float* operator()(const torch::Tensor& t) {
+        keep_.push_back(t.detach().to(torch::kFloat32).contiguous());
+        return keep_.back().data_ptr<float>();
+    }
+
+private:
+    std::vector<torch::Tensor> keep_;
+};
+
+bool is_fp32(const torch::nn::Linear& lin) { return lin->weight.scalar_type() == torch::kFloat32; }
+
+// Whether x [B, S, D] with `valid` is a case for packed layers: one unpadded sequence of few rows,
+// float32, eval mode, no gradients.
+bool packed_applies(bool have_packed, const torch::Tensor& x, const torch::Tensor& valid, bool training) {
+    return have_packed && !training && !torch::GradMode::is_enabled() && x.dim() == 3 && x.size(0) == 1 &&
+           x.size(1) <= PackedEncoderLayer::kMaxRows && x.scalar_type() == torch::kFloat32 &&
+           (!valid.defined() || valid.all().item<bool>());
+}
+
+torch::Tensor run_packed(const std::vector<std::shared_ptr<PackedEncoderLayer>>& layers, const torch::Tensor& x) {
+    torch::Tensor y = x.contiguous().clone();
+    for (const auto& layer : layers) layer->apply(y.data_ptr<float>(), static_cast<int>(y.size(1)));
+    return y;
+}
+
 }  // namespace
 
 // ---- attention -------------------------------------------------------------------------------
@@ -195,8 +223,43 @@ EncoderStackImpl::EncoderStackImpl(const TemosArch& a) {
 }
 
 torch::Tensor EncoderStackImpl::forward(torch::Tensor x, const torch::Tensor& valid) {
+    if (packed_applies(!packed_.empty(), x, valid, is_training())) return run_packed(packed_, x);
     for (const auto& layer : *layers) x = layer->as<EncoderLayerImpl>()->forward(x, valid);
     return x;
+}
+
+void EncoderStackImpl::pack_for_inference() {
+    packed_.clear();
+    std::vector<std::shared_ptr<PackedEncoderLayer>> packed;
+    for (const auto& module : *layers) {
+        const auto& l = *module->as<EncoderLayerImpl>();
+        const auto& attn = *l.self_attn;
+        const int ff = static_cast<int>(l.linear1->weight.size(0));
+        if (!PackedEncoderLayer::usable(static_cast<int>(attn.d_model), ff, static_cast<int>(attn.heads)) ||
+            attn.in_proj_weight.scalar_type() != torch::kFloat32 || !is_fp32(l.linear1) || !is_fp32(l.linear2))
+            return;
+        PackSource src;
+        EncoderLayerWeights w;
+        w.d_model = static_cast<int>(attn.d_model);
+        w.ff_size = ff;
+        w.heads = static_cast<int>(attn.heads);
+        w.layer_norm_eps = static_cast<float>(l.norm1->options.eps());
+        w.gelu = l.gelu;
+        w.qkv_weight = src(attn.in_proj_weight);
+        w.qkv_bias = src(attn.in_proj_bias);
+        w.out_weight = src(attn.out_proj->weight);
+        w.out_bias = src(attn.out_proj->bias);
+        w.ff1_weight = src(l.linear1->weight);
+        w.ff1_bias = src(l.linear1->bias);
+        w.ff2_weight = src(l.linear2->weight);
+        w.ff2_bias = src(l.linear2->bias);
+        w.norm1_weight = src(l.norm1->weight);
+        w.norm1_bias = src(l.norm1->bias);
+        w.norm2_weight = src(l.norm2->weight);
+        w.norm2_bias = src(l.norm2->bias);
+        packed.push_back(std::make_shared<PackedEncoderLayer>(w));
+    }
+    packed_ = std::move(packed);
 }
 
 DecoderStackImpl::DecoderStackImpl(const TemosArch& a) {
@@ -236,62 +299,63 @@ DistilBertImpl::DistilBertImpl(const DistilBertConfig& a) : arch_(a) {
 void DistilBertImpl::set_bf16(bool on) {
     for (auto& b : blocks_)
         for (auto* lin : {&b.q, &b.k, &b.v, &b.out, &b.lin1, &b.lin2}) to_bf16(*lin, on);
+    packed_.clear();
     bf16_ = on;
 }
 
-void DistilBertImpl::pack_weights() {
-    packed_ = true;
-    for (Block& b : blocks_)
-        for (const torch::nn::Linear* lin : {&b.q, &b.k, &b.v, &b.out, &b.lin1, &b.lin2}) {
-            const torch::Tensor& w = (*lin)->weight;
-            if (!SkinnyLinear::usable(static_cast<int>(w.size(0))) || w.scalar_type() != torch::kFloat32) {
-                b.packed.clear();
-                break;
-            }
-            const torch::Tensor wc = w.contiguous(), bc = (*lin)->bias.contiguous();
-            b.packed.push_back(std::make_shared<SkinnyLinear>(wc.data_ptr<float>(), bc.data_ptr<float>(),
-                                                              static_cast<int>(w.size(0)), static_cast<int>(w.size(1))));
-        }
-}
-
-torch::Tensor DistilBertImpl::project(const torch::Tensor& x, const torch::nn::Linear& lin,
-                                      const std::shared_ptr<SkinnyLinear>& packed) const {
-    const int64_t rows = x.numel() / x.size(-1);
-    if (!packed || rows > SkinnyLinear::kMaxRows || x.scalar_type() != torch::kFloat32 ||
-        lin->weight.scalar_type() != torch::kFloat32)
-        return linear_any(x, lin);
-    const torch::Tensor xc = x.contiguous();
-    std::vector<int64_t> sizes = x.sizes().vec();
-    sizes.back() = packed->out();
-    torch::Tensor y = torch::empty(sizes, x.options());
-    packed->apply(xc.data_ptr<float>(), static_cast<int>(rows), y.data_ptr<float>());
-    return y;
+void DistilBertImpl::pack_for_inference() {
+    packed_.clear();
+    if (bf16_ || !PackedEncoderLayer::usable(static_cast<int>(arch_.dim), static_cast<int>(arch_.hidden_dim),
+                                             static_cast<int>(arch_.num_heads)))
+        return;
+    torch::NoGradGuard no_grad;
+    for (const auto& b : blocks_) {
+        PackSource src;
+        EncoderLayerWeights w;
+        w.d_model = static_cast<int>(arch_.dim);
+        w.ff_size = static_cast<int>(arch_.hidden_dim);
+        w.heads = static_cast<int>(arch_.num_heads);
+        w.layer_norm_eps = static_cast<float>(arch_.layer_norm_eps);
+        w.gelu = true;
+        w.qkv_weight = src(torch::cat({b.q->weight, b.k->weight, b.v->weight}));
+        w.qkv_bias = src(torch::cat({b.q->bias, b.k->bias, b.v->bias}));
+        w.out_weight = src(b.out->weight);
+        w.out_bias = src(b.out->bias);
+        w.ff1_weight = src(b.lin1->weight);
+        w.ff1_bias = src(b.lin1->bias);
+        w.ff2_weight = src(b.lin2->weight);
+        w.ff2_bias = src(b.lin2->bias);
+        w.norm1_weight = src(b.sa_norm->weight);
+        w.norm1_bias = src(b.sa_norm->bias);
+        w.norm2_weight = src(b.out_norm->weight);
+        w.norm2_bias = src(b.out_norm->bias);
+        packed_.push_back(std::make_shared<PackedEncoderLayer>(w));
+    }
 }
 
 torch::Tensor DistilBertImpl::forward(const torch::Tensor& ids, const torch::Tensor& valid) {
     // Frozen backbone: no dropout, no gradients, whatever the parent's mode.
     torch::NoGradGuard no_grad;
-    if (!packed_ && !bf16_) pack_weights();
     const int64_t B = ids.size(0), L = ids.size(1), H = arch_.num_heads, hd = arch_.dim / arch_.num_heads;
     TORCH_CHECK(L <= arch_.max_positions, "DistilBERT accepts at most ", arch_.max_positions, " tokens");
     auto positions = torch::arange(L, ids.options().dtype(torch::kInt64));
     auto x = emb_norm_(word_(ids) + position_(positions).unsqueeze(0));
+    if (packed_applies(!packed_.empty(), x, valid, false)) return run_packed(packed_, x);
     torch::Tensor key_mask;
     if (valid.defined()) key_mask = valid.logical_not().view({B, 1, 1, L});
     const double scale = 1.0 / std::sqrt(static_cast<double>(hd));
     for (auto& b : blocks_) {
         auto heads_of = [&](const torch::Tensor& t) { return t.view({B, L, H, hd}).transpose(1, 2); };
-        auto packed = [&](size_t i) { return b.packed.empty() ? nullptr : b.packed[i]; };
-        auto q = heads_of(project(x, b.q, packed(0)) * scale);
-        auto k = heads_of(project(x, b.k, packed(1)));
-        auto v = heads_of(project(x, b.v, packed(2)));
+        auto q = heads_of(linear_any(x, b.q) * scale);
+        auto k = heads_of(linear_any(x, b.k));
+        auto v = heads_of(linear_any(x, b.v));
         auto scores = torch::matmul(q, k.transpose(-2, -1));
         // HF fills with the dtype's lowest value; it equals -inf after softmax unless a whole row
         // is masked, which [CLS] prevents.
         if (key_mask.defined()) scores = scores.masked_fill(key_mask, std::numeric_limits<float>::lowest());
         auto ctx = torch::matmul(torch::softmax(scores, -1), v).transpose(1, 2).reshape({B, L, arch_.dim});
-        x = b.sa_norm(project(ctx, b.out, packed(3)) + x);
-        auto ff = project(torch::gelu(project(x, b.lin1, packed(4))), b.lin2, packed(5));
+        x = b.sa_norm(linear_any(ctx, b.out) + x);
+        auto ff = linear_any(torch::gelu(linear_any(x, b.lin1)), b.lin2);
         x = b.out_norm(ff + x);
     }
     return x;
@@ -409,13 +473,25 @@ torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int6
     auto pe = positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);  // [1, T, D]
     auto& first = seqTransDecoder->layer(0);
     // Layer 0's self-attention block depends on the positional encoding only.
-    auto shared = first.norm1(pe + first.self_attn->forward(pe));
+    torch::Tensor shared;
+    if (auto kept = first_block_.find(T); frozen_ && kept != first_block_.end()) shared = kept->second;
+    else shared = first.norm1(pe + first.self_attn->forward(pe));
+    if (frozen_) {
+        if (first_block_.size() >= 16) first_block_.clear();  // a window's slider visits many lengths
+        first_block_.emplace(T, shared);
+    }
     auto x = first.after_self_attention(shared.expand({B, T, D}), z);
     for (size_t i = 1; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z);
     return linear_any(x, final_layer);
 }
 
+void MotionDecoderImpl::pack_for_inference() {
+    frozen_ = true;
+    first_block_.clear();
+}
+
 void MotionDecoderImpl::set_bf16(bool on) {
+    first_block_.clear();
     for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) {
         auto& l = seqTransDecoder->layer(i);
         to_bf16(l.linear1, on);
@@ -435,6 +511,13 @@ TemosNetImpl::TemosNetImpl(const TemosArch& a) : arch(a) {
     textencoder = register_module("textencoder", TextEncoder(a));
     motionencoder = register_module("motionencoder", MotionEncoder(a));
     motiondecoder = register_module("motiondecoder", MotionDecoder(a));
+}
+
+void TemosNetImpl::pack_for_inference() {
+    textencoder->text_model->pack_for_inference();
+    textencoder->seqTransEncoder->pack_for_inference();
+    motionencoder->seqTransEncoder->pack_for_inference();
+    motiondecoder->pack_for_inference();
 }
 
 }  // namespace tv::net

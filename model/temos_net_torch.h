@@ -18,6 +18,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -25,7 +26,7 @@
 #include <torch/torch.h>
 
 #include "model/bundle.h"
-#include "model/skinny_linear.h"
+#include "model/packed_encoder_layer.h"
 #include "model/temos.h"
 #include "model/temos_net.h"
 
@@ -91,7 +92,15 @@ class EncoderStackImpl : public torch::nn::Module {
 public:
     explicit EncoderStackImpl(const TemosArch& arch);
     torch::Tensor forward(torch::Tensor x, const torch::Tensor& valid = {});
+    // Packs the layers for few-row inference (model/packed_encoder_layer.h): from then on,
+    // forward() of one unpadded sequence of at most PackedEncoderLayer::kMaxRows rows in eval mode
+    // without gradients runs on the packed copy. Call it again after changing the weights.
+    void pack_for_inference();
+    bool packed() const { return !packed_.empty(); }
     torch::nn::ModuleList layers{nullptr};
+
+private:
+    std::vector<std::shared_ptr<PackedEncoderLayer>> packed_;
 };
 TORCH_MODULE(EncoderStack);
 
@@ -114,6 +123,8 @@ public:
     virtual int64_t width() const = 0;
     // Store the big matrices as bfloat16 (inference speed); a no-op for kinds that gain nothing.
     virtual void set_bf16(bool) {}
+    // As EncoderStackImpl::pack_for_inference; a no-op for kinds that gain nothing.
+    virtual void pack_for_inference() {}
 };
 
 // DistilBERT base: embeddings + 6 post-norm blocks; names as in the checkpoint under text_model.
@@ -124,24 +135,22 @@ public:
     int64_t width() const override { return arch_.dim; }
     void set_bf16(bool on) override;
     bool bf16() const { return bf16_; }
+    // Packs the fp32 blocks for one prompt of at most PackedEncoderLayer::kMaxRows tokens (a
+    // no-op with bf16 weights; set_bf16 drops the packed copy).
+    void pack_for_inference() override;
+    bool packed() const { return !packed_.empty(); }
 
 private:
     struct Block {
         torch::nn::Linear q{nullptr}, k{nullptr}, v{nullptr}, out{nullptr}, lin1{nullptr}, lin2{nullptr};
         torch::nn::LayerNorm sa_norm{nullptr}, out_norm{nullptr};
-        // The same six linears packed for a prompt's few tokens (model/skinny_linear.h), made on
-        // the first fp32 inference (the weights are loaded by then); empty when unusable.
-        std::vector<std::shared_ptr<SkinnyLinear>> packed;
     };
-    // lin(x), through its packed copy when x has few rows, fp32 and no gradient.
-    torch::Tensor project(const torch::Tensor& x, const torch::nn::Linear& lin, const std::shared_ptr<SkinnyLinear>& packed) const;
-    void pack_weights();
     DistilBertConfig arch_;
     torch::nn::Embedding word_{nullptr}, position_{nullptr};
     torch::nn::LayerNorm emb_norm_{nullptr};
     std::vector<Block> blocks_;
+    std::vector<std::shared_ptr<PackedEncoderLayer>> packed_;  // one per block, or none
     bool bf16_ = false;
-    bool packed_ = false;
 };
 
 // A text-encoder kind: how to build its backbone and its tokenizer. "distilbert" is built in
@@ -218,11 +227,19 @@ public:
     // Store the layers' projection and feed-forward weights as bfloat16 (inference speed; the
     // norms and final_layer stay float32).
     void set_bf16(bool on);
+    // Promises that the weights no longer change: decode_same_length then keeps the first layer's
+    // shared self-attention block per length instead of recomputing it. Call it again after
+    // changing the weights (it forgets what it kept).
+    void pack_for_inference();
 
     DecoderStack seqTransDecoder{nullptr};
     torch::nn::Linear final_layer{nullptr};
     TemosArch arch;
     bool bf16 = false;
+
+private:
+    bool frozen_ = false;
+    std::map<int64_t, torch::Tensor> first_block_;  // frames -> [1, T, D], while frozen_; a few lengths
 };
 TORCH_MODULE(MotionDecoder);
 
@@ -230,6 +247,10 @@ TORCH_MODULE(MotionDecoder);
 class TemosNetImpl : public torch::nn::Module {
 public:
     explicit TemosNetImpl(const TemosArch& arch);
+    // Packs the text backbone and both encoders' layers for one-prompt, few-row inference (see
+    // EncoderStackImpl::pack_for_inference) and freezes the decoder (see
+    // MotionDecoderImpl::pack_for_inference); the inference model calls it once after loading.
+    void pack_for_inference();
     TextEncoder textencoder{nullptr};
     MotionEncoder motionencoder{nullptr};
     MotionDecoder motiondecoder{nullptr};

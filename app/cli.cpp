@@ -194,7 +194,8 @@ Generation:
   --steps K               interpolation steps (default 5)
   --spherical             spherical instead of linear interpolation
   --interpolate-mean      interpolate mu instead of samples with a shared eps
-  --bf16                  text encoder weights as bfloat16: ~2x faster, latents within ~1e-3
+  --bf16                  DistilBERT weights as bfloat16 (half the memory; latents within ~1e-3;
+                          on AVX-512 CPUs no faster than the default float32 path)
 
 Outputs:
   --info                  frames, fps, duration, joints, bounding box, foot skating

@@ -24,5 +24,8 @@ set_property(SOURCE default_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 
 add_library(tv_model STATIC ${MODEL_TORCH_SOURCES})
 target_include_directories(tv_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tv_model PUBLIC tv_model_core tv_motion PRIVATE ${TORCH_LIBRARIES})
+# Debian's LibTorch parallelises with OpenMP and at::parallel_for is an inline template that opens
+# its parallel region in the caller's file: without -fopenmp our own parallel loops run serially.
+find_package(OpenMP REQUIRED)
+target_link_libraries(tv_model PUBLIC tv_model_core tv_motion PRIVATE ${TORCH_LIBRARIES} OpenMP::OpenMP_CXX)
 target_compile_options(tv_model PRIVATE -Wall -Wextra)

@@ -81,18 +81,18 @@ PackedEncoderLayer::PackedEncoderLayer(const EncoderLayerWeights& w)
     if (!usable(d_, ff_, heads_)) throw std::invalid_argument("PackedEncoderLayer: sizes or CPU not supported");
 }
 
-void PackedEncoderLayer::apply(float* x, int rows) const {
+void PackedEncoderLayer::apply(float* x, int rows, const ParallelFor& parallel) const {
     if (rows < 1 || rows > kMaxRows) throw std::invalid_argument("PackedEncoderLayer: rows out of range");
     const size_t n = static_cast<size_t>(rows);
     std::vector<float> qkv(n * 3 * d_), ctx(n * d_), y(n * d_), hidden(n * ff_);
-    qkv_.apply(x, rows, qkv.data());
+    qkv_.apply(x, rows, qkv.data(), parallel);
     attend(qkv.data(), rows, d_, heads_, ctx.data());
-    out_.apply(ctx.data(), rows, y.data());
+    out_.apply(ctx.data(), rows, y.data(), parallel);
     add_and_norm(x, y.data(), rows, d_, norm1_weight_, norm1_bias_, eps_);
-    ff1_.apply(x, rows, hidden.data());
+    ff1_.apply(x, rows, hidden.data(), parallel);
     for (float& v : hidden)
         v = gelu_ ? 0.5f * v * (1.0f + std::erf(v * static_cast<float>(M_SQRT1_2))) : std::max(v, 0.0f);
-    ff2_.apply(hidden.data(), rows, y.data());
+    ff2_.apply(hidden.data(), rows, y.data(), parallel);
     add_and_norm(x, y.data(), rows, d_, norm2_weight_, norm2_bias_, eps_);
 }
 

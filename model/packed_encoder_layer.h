@@ -51,8 +51,9 @@ public:
 
     explicit PackedEncoderLayer(const EncoderLayerWeights& w);
 
-    // x [rows, d_model] row-major, transformed in place; 1 <= rows <= kMaxRows.
-    void apply(float* x, int rows) const;
+    // x [rows, d_model] row-major, transformed in place; 1 <= rows <= kMaxRows. `parallel` is
+    // given to the four products (the rest is a few percent of the work and stays serial).
+    void apply(float* x, int rows, const ParallelFor& parallel = {}) const;
 
 private:
     int d_, ff_, heads_;

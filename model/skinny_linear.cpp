@@ -52,15 +52,21 @@ SkinnyLinear::SkinnyLinear(const float* weight, const float* bias, int out, int 
     if (bias) std::copy(bias, bias + out, bias_.begin());
 }
 
-void SkinnyLinear::apply(const float* x, int rows, float* y) const {
+void SkinnyLinear::apply(const float* x, int rows, float* y, const ParallelFor& parallel) const {
     // Rows in groups of 8 (16 accumulators of 32 registers); every weight is read once per group.
-    for (int n0 = 0; n0 < out_; n0 += 2 * kPanel) {
-        const float* p0 = panels_.data() + static_cast<size_t>(n0) * in_;
-        const float* p1 = p0 + static_cast<size_t>(kPanel) * in_;
-        for (int m0 = 0; m0 < rows; m0 += 8)
-            two_panels(x + static_cast<size_t>(m0) * in_, std::min(8, rows - m0), in_, p0, p1, bias_.data(), out_, n0,
-                       y + static_cast<size_t>(m0) * out_);
-    }
+    const auto columns = [&](int begin, int end) {
+        for (int pair = begin; pair < end; ++pair) {
+            const int n0 = pair * 2 * kPanel;
+            const float* p0 = panels_.data() + static_cast<size_t>(n0) * in_;
+            const float* p1 = p0 + static_cast<size_t>(kPanel) * in_;
+            for (int m0 = 0; m0 < rows; m0 += 8)
+                two_panels(x + static_cast<size_t>(m0) * in_, std::min(8, rows - m0), in_, p0, p1, bias_.data(), out_,
+                           n0, y + static_cast<size_t>(m0) * out_);
+        }
+    };
+    const int pairs = out_ / (2 * kPanel);
+    if (parallel) parallel(pairs, columns);
+    else columns(0, pairs);
 }
 
 }  // namespace tv

@@ -120,7 +120,7 @@ private:
 
 bool is_fp32(const torch::nn::Linear& lin) { return lin->weight.scalar_type() == torch::kFloat32; }
 
-// Whether x [B, S, D] with `valid` is a case for packed layers: one unpadded sequence of few rows,
+// Whether x [B, S, D] with `valid` is a case for packed layers: one unpadded sequence of <= 64 rows,
 // float32, eval mode, no gradients.
 bool packed_applies(bool have_packed, const torch::Tensor& x, const torch::Tensor& valid, bool training) {
     return have_packed && !training && !torch::GradMode::is_enabled() && x.dim() == 3 && x.size(0) == 1 &&
@@ -129,8 +129,12 @@ bool packed_applies(bool have_packed, const torch::Tensor& x, const torch::Tenso
 }
 
 torch::Tensor run_packed(const std::vector<std::shared_ptr<PackedEncoderLayer>>& layers, const torch::Tensor& x) {
+    // On LibTorch's threads (at::set_num_threads), as the products it replaces were.
+    static const ParallelFor torch_threads = [](int n, const std::function<void(int, int)>& body) {
+        at::parallel_for(0, n, 1, [&](int64_t begin, int64_t end) { body(static_cast<int>(begin), static_cast<int>(end)); });
+    };
     torch::Tensor y = x.contiguous().clone();
-    for (const auto& layer : layers) layer->apply(y.data_ptr<float>(), static_cast<int>(y.size(1)));
+    for (const auto& layer : layers) layer->apply(y.data_ptr<float>(), static_cast<int>(y.size(1)), torch_threads);
     return y;
 }
 

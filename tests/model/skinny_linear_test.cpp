@@ -2,6 +2,7 @@
 // reference: every row count up to kMaxRows, with and without a bias.
 #include <cmath>
 #include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +36,30 @@ TEST(SkinnyLinear, MatchesThePlainProductForEveryRowCount) {
             EXPECT_LT(worst, 1e-4) << rows << " rows, bias " << with_bias;
         }
     }
+}
+
+TEST(SkinnyLinear, SplittingTheColumnsBetweenThreadsGivesTheSameBits) {
+    constexpr int kOut = 160, kIn = 40, kRows = 11;
+    if (!SkinnyLinear::usable(kOut)) GTEST_SKIP() << "skipped: this CPU has no AVX-512F";
+    std::mt19937 rng(4);
+    std::normal_distribution<float> normal;
+    std::vector<float> w(kOut * kIn), b(kOut), x(kRows * kIn);
+    for (auto* v : {&w, &b, &x})
+        for (float& e : *v) e = normal(rng);
+    const SkinnyLinear lin(w.data(), b.data(), kOut, kIn);
+    std::vector<float> serial(kRows * kOut), split(kRows * kOut, -1.0f);
+    lin.apply(x.data(), kRows, serial.data());
+    std::vector<std::pair<int, int>> parts;
+    const ParallelFor two_threads = [&](int n, const std::function<void(int, int)>& body) {
+        std::thread other(body, 0, n / 2);
+        body(n / 2, n);
+        other.join();
+        parts.push_back({n / 2, n});
+    };
+    lin.apply(x.data(), kRows, split.data(), two_threads);
+    ASSERT_EQ(parts.size(), 1u);
+    EXPECT_EQ(parts[0].second, kOut / 32) << "the work is split by pairs of 16-column panels";
+    EXPECT_EQ(serial, split);
 }
 
 }  // namespace

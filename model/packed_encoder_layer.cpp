@@ -34,15 +34,16 @@ void attend(const float* qkv, int rows, int d, int heads, float* ctx) {
     const int hd = d / heads;
     const size_t stride = static_cast<size_t>(3) * d;
     const float scale = static_cast<float>(1.0 / std::sqrt(static_cast<double>(hd)));
-    std::vector<float> p(static_cast<size_t>(rows));
+    std::vector<float> p(static_cast<size_t>(rows)), q(static_cast<size_t>(hd));
     for (int h = 0; h < heads; ++h)
         for (int i = 0; i < rows; ++i) {
-            const float* q = qkv + i * stride + static_cast<size_t>(h) * hd;
+            const float* q_row = qkv + i * stride + static_cast<size_t>(h) * hd;
+            for (int c = 0; c < hd; ++c) q[c] = q_row[c] * scale;  // scaled before the product, as torch
             float top = -INFINITY;
             for (int j = 0; j < rows; ++j) {
                 const float* k = qkv + j * stride + d + static_cast<size_t>(h) * hd;
                 float s = 0;
-                for (int c = 0; c < hd; ++c) s += (q[c] * scale) * k[c];
+                for (int c = 0; c < hd; ++c) s += q[c] * k[c];
                 p[j] = s;
                 top = std::max(top, s);
             }
@@ -90,8 +91,8 @@ void PackedEncoderLayer::apply(float* x, int rows, const ParallelFor& parallel) 
     out_.apply(ctx.data(), rows, y.data(), parallel);
     add_and_norm(x, y.data(), rows, d_, norm1_weight_, norm1_bias_, eps_);
     ff1_.apply(x, rows, hidden.data(), parallel);
-    for (float& v : hidden)
-        v = gelu_ ? 0.5f * v * (1.0f + std::erf(v * static_cast<float>(M_SQRT1_2))) : std::max(v, 0.0f);
+    const float inv_sqrt2 = static_cast<float>(1.0 / std::sqrt(2.0));
+    for (float& v : hidden) v = gelu_ ? 0.5f * v * (1.0f + std::erf(v * inv_sqrt2)) : std::max(v, 0.0f);
     ff2_.apply(hidden.data(), rows, y.data(), parallel);
     add_and_norm(x, y.data(), rows, d_, norm2_weight_, norm2_bias_, eps_);
 }

@@ -1,11 +1,12 @@
-// packed_encoder_layer.h: one post-norm transformer encoder layer for a prompt's few tokens,
+// packed_encoder_layer.h: one post-norm transformer encoder layer for a sequence of few rows,
 // torch-free, on weights packed once (model/skinny_linear.h).
 //
 // Encoding one prompt runs twelve such layers (DistilBERT's six blocks, then TEMOS's six text
-// layers) on 5-20 rows. Through LibTorch each layer is about 25 operator calls whose dispatch and
-// small-matrix BLAS calls cost more than the arithmetic: measured on the official size, a TEMOS
-// text layer on 8 rows took 0.56 ms, a quarter of it in the four linears' BLAS packing. Here a
-// layer is four packed products plus plain loops for attention, the norms and the activation.
+// layers) on 5-20 rows; encoding a short motion, six on up to 64. Through LibTorch each layer is
+// about 25 operator calls whose dispatch and small-matrix BLAS calls cost more than the arithmetic:
+// measured on the official size, a TEMOS text layer on 8 rows took 0.56 ms, its four linears 0.35
+// ms of it. Here a layer is four packed products plus plain loops for attention, the norms and the
+// activation.
 //
 // The arithmetic is torch.nn.TransformerEncoderLayer's (norm_first=False) and DistilBERT's
 // TransformerBlock's, which are the same: q scaled by 1/sqrt(head width) after its projection,
@@ -50,6 +51,8 @@ public:
     static bool usable(int d_model, int ff_size, int heads);
 
     explicit PackedEncoderLayer(const EncoderLayerWeights& w);
+
+    int d_model() const { return d_; }
 
     // x [rows, d_model] row-major, transformed in place; 1 <= rows <= kMaxRows. `parallel` is
     // given to the four products (the rest is a few percent of the work and stays serial).

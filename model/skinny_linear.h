@@ -1,5 +1,5 @@
-// skinny_linear.h: y = x W^T + b for a few rows of x (a prompt's 5-20 tokens), at the memory speed
-// of the weights.
+// skinny_linear.h: y = x W^T + b for a few rows of x (a prompt's 5-20 tokens, up to 64), at the
+// memory speed of the weights.
 //
 // Encoding one prompt with DistilBERT multiplies ~8 token rows by 42 M fp32 weights (170 MB): the
 // work is reading the weights once. A BLAS sgemm packs W for every call and reaches about 5 GB/s
@@ -33,8 +33,6 @@ public:
     // `weight` row-major [out, in] (torch's Linear layout), `bias` [out] or null.
     SkinnyLinear(const float* weight, const float* bias, int out, int in);
 
-    int out() const { return out_; }
-    int in() const { return in_; }
     // y[rows, out] = x[rows, in] W^T + b; rows <= kMaxRows; x and y row-major and contiguous.
     // `parallel` splits the output columns (32 at a time) between threads.
     void apply(const float* x, int rows, float* y, const ParallelFor& parallel = {}) const;

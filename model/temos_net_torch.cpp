@@ -106,26 +106,67 @@ LatentDistribution encode_tail(const torch::Tensor& x, const torch::Tensor& vali
     return {out.select(1, 0), out.select(1, 1)};
 }
 
-// Float32 contiguous copies of a layer's tensors, alive while its packed copy is built.
-class PackSource {
-public:
-    const float* operator()(const torch::Tensor& t) {
-        keep_.push_back(t.detach().to(torch::kFloat32).contiguous());
-        return keep_.back().data_ptr<float>();
-    }
-
-private:
-    std::vector<torch::Tensor> keep_;
+// One post-norm encoder layer's tensors in LibTorch's layouts ([out, in] weights).
+struct LayerTensors {
+    torch::Tensor qkv_weight, qkv_bias, out_weight, out_bias, ff1_weight, ff1_bias, ff2_weight, ff2_bias;
+    torch::Tensor norm1_weight, norm1_bias, norm2_weight, norm2_bias;
+    int64_t heads = 0;
+    double eps = 0;
+    bool gelu = true;
 };
 
-bool is_fp32(const torch::nn::Linear& lin) { return lin->weight.scalar_type() == torch::kFloat32; }
+// A packed copy of the layer, or null where its sizes, the CPU or a non-float32 tensor rule it out.
+std::shared_ptr<PackedEncoderLayer> pack_layer(const LayerTensors& t) {
+    const std::vector<const torch::Tensor*> all = {&t.qkv_weight, &t.qkv_bias,    &t.out_weight,   &t.out_bias,
+                                                   &t.ff1_weight, &t.ff1_bias,    &t.ff2_weight,   &t.ff2_bias,
+                                                   &t.norm1_weight, &t.norm1_bias, &t.norm2_weight, &t.norm2_bias};
+    for (const torch::Tensor* tensor : all)
+        if (tensor->scalar_type() != torch::kFloat32) return nullptr;
+    EncoderLayerWeights w;
+    w.d_model = static_cast<int>(t.out_weight.size(0));
+    w.ff_size = static_cast<int>(t.ff1_weight.size(0));
+    w.heads = static_cast<int>(t.heads);
+    if (!PackedEncoderLayer::usable(w.d_model, w.ff_size, w.heads)) return nullptr;
+    w.layer_norm_eps = static_cast<float>(t.eps);
+    w.gelu = t.gelu;
+    std::vector<torch::Tensor> contiguous;  // alive until the constructor has copied them
+    const auto data = [&](const torch::Tensor& x) {
+        contiguous.push_back(x.detach().contiguous());
+        return contiguous.back().data_ptr<float>();
+    };
+    w.qkv_weight = data(t.qkv_weight);
+    w.qkv_bias = data(t.qkv_bias);
+    w.out_weight = data(t.out_weight);
+    w.out_bias = data(t.out_bias);
+    w.ff1_weight = data(t.ff1_weight);
+    w.ff1_bias = data(t.ff1_bias);
+    w.ff2_weight = data(t.ff2_weight);
+    w.ff2_bias = data(t.ff2_bias);
+    w.norm1_weight = data(t.norm1_weight);
+    w.norm1_bias = data(t.norm1_bias);
+    w.norm2_weight = data(t.norm2_weight);
+    w.norm2_bias = data(t.norm2_bias);
+    return std::make_shared<PackedEncoderLayer>(w);
+}
 
-// Whether x [B, S, D] with `valid` is a case for packed layers: one unpadded sequence of <= 64 rows,
-// float32, eval mode, no gradients.
-bool packed_applies(bool have_packed, const torch::Tensor& x, const torch::Tensor& valid, bool training) {
-    return have_packed && !training && !torch::GradMode::is_enabled() && x.dim() == 3 && x.size(0) == 1 &&
-           x.size(1) <= PackedEncoderLayer::kMaxRows && x.scalar_type() == torch::kFloat32 &&
-           (!valid.defined() || valid.all().item<bool>());
+// Packed copies of all the layers, or none when one of them cannot be packed.
+std::vector<std::shared_ptr<PackedEncoderLayer>> pack_layers(const std::vector<LayerTensors>& layers) {
+    torch::NoGradGuard no_grad;
+    std::vector<std::shared_ptr<PackedEncoderLayer>> packed;
+    for (const LayerTensors& layer : layers) {
+        packed.push_back(pack_layer(layer));
+        if (!packed.back()) return {};
+    }
+    return packed;
+}
+
+// Whether x [B, S, D] with `valid` is a case for the packed layers: one unpadded sequence of
+// 1..kMaxRows rows of their width, float32, eval mode, no gradients.
+bool packed_applies(const std::vector<std::shared_ptr<PackedEncoderLayer>>& packed, const torch::Tensor& x,
+                    const torch::Tensor& valid, bool training) {
+    return !packed.empty() && !training && !torch::GradMode::is_enabled() && x.dim() == 3 && x.size(0) == 1 &&
+           x.size(1) >= 1 && x.size(1) <= PackedEncoderLayer::kMaxRows && x.size(2) == packed.front()->d_model() &&
+           x.scalar_type() == torch::kFloat32 && (!valid.defined() || valid.all().item<bool>());
 }
 
 torch::Tensor run_packed(const std::vector<std::shared_ptr<PackedEncoderLayer>>& layers, const torch::Tensor& x) {
@@ -227,43 +268,21 @@ EncoderStackImpl::EncoderStackImpl(const TemosArch& a) {
 }
 
 torch::Tensor EncoderStackImpl::forward(torch::Tensor x, const torch::Tensor& valid) {
-    if (packed_applies(!packed_.empty(), x, valid, is_training())) return run_packed(packed_, x);
+    if (packed_applies(packed_, x, valid, is_training())) return run_packed(packed_, x);
     for (const auto& layer : *layers) x = layer->as<EncoderLayerImpl>()->forward(x, valid);
     return x;
 }
 
 void EncoderStackImpl::pack_for_inference() {
-    packed_.clear();
-    std::vector<std::shared_ptr<PackedEncoderLayer>> packed;
+    std::vector<LayerTensors> tensors;
     for (const auto& module : *layers) {
         const auto& l = *module->as<EncoderLayerImpl>();
-        const auto& attn = *l.self_attn;
-        const int ff = static_cast<int>(l.linear1->weight.size(0));
-        if (!PackedEncoderLayer::usable(static_cast<int>(attn.d_model), ff, static_cast<int>(attn.heads)) ||
-            attn.in_proj_weight.scalar_type() != torch::kFloat32 || !is_fp32(l.linear1) || !is_fp32(l.linear2))
-            return;
-        PackSource src;
-        EncoderLayerWeights w;
-        w.d_model = static_cast<int>(attn.d_model);
-        w.ff_size = ff;
-        w.heads = static_cast<int>(attn.heads);
-        w.layer_norm_eps = static_cast<float>(l.norm1->options.eps());
-        w.gelu = l.gelu;
-        w.qkv_weight = src(attn.in_proj_weight);
-        w.qkv_bias = src(attn.in_proj_bias);
-        w.out_weight = src(attn.out_proj->weight);
-        w.out_bias = src(attn.out_proj->bias);
-        w.ff1_weight = src(l.linear1->weight);
-        w.ff1_bias = src(l.linear1->bias);
-        w.ff2_weight = src(l.linear2->weight);
-        w.ff2_bias = src(l.linear2->bias);
-        w.norm1_weight = src(l.norm1->weight);
-        w.norm1_bias = src(l.norm1->bias);
-        w.norm2_weight = src(l.norm2->weight);
-        w.norm2_bias = src(l.norm2->bias);
-        packed.push_back(std::make_shared<PackedEncoderLayer>(w));
+        tensors.push_back({l.self_attn->in_proj_weight, l.self_attn->in_proj_bias, l.self_attn->out_proj->weight,
+                           l.self_attn->out_proj->bias, l.linear1->weight, l.linear1->bias, l.linear2->weight,
+                           l.linear2->bias, l.norm1->weight, l.norm1->bias, l.norm2->weight, l.norm2->bias,
+                           l.self_attn->heads, l.norm1->options.eps(), l.gelu});
     }
-    packed_ = std::move(packed);
+    packed_ = pack_layers(tensors);
 }
 
 DecoderStackImpl::DecoderStackImpl(const TemosArch& a) {
@@ -308,33 +327,14 @@ void DistilBertImpl::set_bf16(bool on) {
 }
 
 void DistilBertImpl::pack_for_inference() {
-    packed_.clear();
-    if (bf16_ || !PackedEncoderLayer::usable(static_cast<int>(arch_.dim), static_cast<int>(arch_.hidden_dim),
-                                             static_cast<int>(arch_.num_heads)))
-        return;
     torch::NoGradGuard no_grad;
-    for (const auto& b : blocks_) {
-        PackSource src;
-        EncoderLayerWeights w;
-        w.d_model = static_cast<int>(arch_.dim);
-        w.ff_size = static_cast<int>(arch_.hidden_dim);
-        w.heads = static_cast<int>(arch_.num_heads);
-        w.layer_norm_eps = static_cast<float>(arch_.layer_norm_eps);
-        w.gelu = true;
-        w.qkv_weight = src(torch::cat({b.q->weight, b.k->weight, b.v->weight}));
-        w.qkv_bias = src(torch::cat({b.q->bias, b.k->bias, b.v->bias}));
-        w.out_weight = src(b.out->weight);
-        w.out_bias = src(b.out->bias);
-        w.ff1_weight = src(b.lin1->weight);
-        w.ff1_bias = src(b.lin1->bias);
-        w.ff2_weight = src(b.lin2->weight);
-        w.ff2_bias = src(b.lin2->bias);
-        w.norm1_weight = src(b.sa_norm->weight);
-        w.norm1_bias = src(b.sa_norm->bias);
-        w.norm2_weight = src(b.out_norm->weight);
-        w.norm2_bias = src(b.out_norm->bias);
-        packed_.push_back(std::make_shared<PackedEncoderLayer>(w));
-    }
+    std::vector<LayerTensors> tensors;
+    for (const auto& b : blocks_)
+        tensors.push_back({torch::cat({b.q->weight, b.k->weight, b.v->weight}), torch::cat({b.q->bias, b.k->bias, b.v->bias}),
+                           b.out->weight, b.out->bias, b.lin1->weight, b.lin1->bias, b.lin2->weight, b.lin2->bias,
+                           b.sa_norm->weight, b.sa_norm->bias, b.out_norm->weight, b.out_norm->bias, arch_.num_heads,
+                           arch_.layer_norm_eps, true});
+    packed_ = pack_layers(tensors);  // none with bf16 weights
 }
 
 torch::Tensor DistilBertImpl::forward(const torch::Tensor& ids, const torch::Tensor& valid) {
@@ -344,7 +344,7 @@ torch::Tensor DistilBertImpl::forward(const torch::Tensor& ids, const torch::Ten
     TORCH_CHECK(L <= arch_.max_positions, "DistilBERT accepts at most ", arch_.max_positions, " tokens");
     auto positions = torch::arange(L, ids.options().dtype(torch::kInt64));
     auto x = emb_norm_(word_(ids) + position_(positions).unsqueeze(0));
-    if (packed_applies(!packed_.empty(), x, valid, false)) return run_packed(packed_, x);
+    if (packed_applies(packed_, x, valid, false)) return run_packed(packed_, x);
     torch::Tensor key_mask;
     if (valid.defined()) key_mask = valid.logical_not().view({B, 1, 1, L});
     const double scale = 1.0 / std::sqrt(static_cast<double>(hd));
@@ -478,24 +478,33 @@ torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int6
     auto& first = seqTransDecoder->layer(0);
     // Layer 0's self-attention block depends on the positional encoding only.
     torch::Tensor shared;
-    if (auto kept = first_block_.find(T); frozen_ && kept != first_block_.end()) shared = kept->second;
-    else shared = first.norm1(pe + first.self_attn->forward(pe));
-    if (frozen_) {
-        if (first_block_.size() >= 16) first_block_.clear();  // a window's slider visits many lengths
-        first_block_.emplace(T, shared);
+    if (auto kept = first_block_.find(T); kept != first_block_.end()) {
+        shared = kept->second;
+    } else {
+        shared = first.norm1(pe + first.self_attn->forward(pe));
+        if (keep_first_block_) {
+            if (first_block_rows_ + T > kFirstBlockRows) {  // a window's slider visits many lengths
+                first_block_.clear();
+                first_block_rows_ = 0;
+            }
+            first_block_.emplace(T, shared);
+            first_block_rows_ += T;
+        }
     }
     auto x = first.after_self_attention(shared.expand({B, T, D}), z);
     for (size_t i = 1; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z);
     return linear_any(x, final_layer);
 }
 
-void MotionDecoderImpl::pack_for_inference() {
-    frozen_ = true;
+void MotionDecoderImpl::keep_first_block_per_length() {
+    keep_first_block_ = true;
     first_block_.clear();
+    first_block_rows_ = 0;
 }
 
 void MotionDecoderImpl::set_bf16(bool on) {
     first_block_.clear();
+    first_block_rows_ = 0;
     for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) {
         auto& l = seqTransDecoder->layer(i);
         to_bf16(l.linear1, on);
@@ -521,7 +530,7 @@ void TemosNetImpl::pack_for_inference() {
     textencoder->text_model->pack_for_inference();
     textencoder->seqTransEncoder->pack_for_inference();
     motionencoder->seqTransEncoder->pack_for_inference();
-    motiondecoder->pack_for_inference();
+    motiondecoder->keep_first_block_per_length();
 }
 
 }  // namespace tv::net

@@ -135,8 +135,8 @@ public:
     int64_t width() const override { return arch_.dim; }
     void set_bf16(bool on) override;
     bool bf16() const { return bf16_; }
-    // Packs the fp32 blocks for one prompt of at most PackedEncoderLayer::kMaxRows tokens (a
-    // no-op with bf16 weights; set_bf16 drops the packed copy).
+    // Packs the fp32 blocks for one prompt of at most PackedEncoderLayer::kMaxRows tokens (none
+    // with bf16 weights; set_bf16 drops the packed copy, call this again after it).
     void pack_for_inference() override;
     bool packed() const { return !packed_.empty(); }
 
@@ -222,15 +222,16 @@ public:
     torch::Tensor forward(const torch::Tensor& z, const torch::Tensor& valid);
     // Inference for B latents that share one length T (no padding), under InferenceMode: the
     // first layer's self-attention sees only the positional encoding, identical for every sample,
-    // so it runs once and is broadcast; cross-attention is one vector per layer and sample.
+    // so it runs once and is broadcast; cross-attention is one vector per layer and sample. May
+    // fill the cache below: not for concurrent calls (tv::Temos serialises its calls).
     torch::Tensor decode_same_length(const torch::Tensor& z, int64_t frames);
     // Store the layers' projection and feed-forward weights as bfloat16 (inference speed; the
     // norms and final_layer stay float32).
     void set_bf16(bool on);
     // Promises that the weights no longer change: decode_same_length then keeps the first layer's
     // shared self-attention block per length instead of recomputing it. Call it again after
-    // changing the weights (it forgets what it kept).
-    void pack_for_inference();
+    // changing the weights (it forgets what it kept; set_bf16 does too).
+    void keep_first_block_per_length();
 
     DecoderStack seqTransDecoder{nullptr};
     torch::nn::Linear final_layer{nullptr};
@@ -238,8 +239,10 @@ public:
     bool bf16 = false;
 
 private:
-    bool frozen_ = false;
-    std::map<int64_t, torch::Tensor> first_block_;  // frames -> [1, T, D], while frozen_; a few lengths
+    static constexpr int64_t kFirstBlockRows = 4096;  // kept frames in all; 4 MB at latent 256
+    bool keep_first_block_ = false;
+    std::map<int64_t, torch::Tensor> first_block_;  // frames -> [1, T, D]
+    int64_t first_block_rows_ = 0;
 };
 TORCH_MODULE(MotionDecoder);
 
@@ -247,9 +250,10 @@ TORCH_MODULE(MotionDecoder);
 class TemosNetImpl : public torch::nn::Module {
 public:
     explicit TemosNetImpl(const TemosArch& arch);
-    // Packs the text backbone and both encoders' layers for one-prompt, few-row inference (see
-    // EncoderStackImpl::pack_for_inference) and freezes the decoder (see
-    // MotionDecoderImpl::pack_for_inference); the inference model calls it once after loading.
+    // Packs the text backbone and both encoders' layers for one-sequence, few-row inference (see
+    // EncoderStackImpl::pack_for_inference) and lets the decoder keep its first block (see
+    // MotionDecoderImpl::keep_first_block_per_length); the inference model calls it once after
+    // loading, and nothing may change the weights after that.
     void pack_for_inference();
     TextEncoder textencoder{nullptr};
     MotionEncoder motionencoder{nullptr};

@@ -5,6 +5,7 @@
 // that the fast inference paths equal the general (training) paths, key-padding invariance,
 // train/eval behaviour, and the API's input validation on a tiny bundle written here.
 #include <cmath>
+#include <map>
 #include <fstream>
 #include <set>
 
@@ -136,6 +137,30 @@ TEST(TemosNet, FastDecoderEqualsTheGeneralPath) {
     // Batched decoding equals one-by-one decoding.
     auto single = dec->decode_same_length(z.slice(0, 2, 3), 40);
     EXPECT_LT(max_abs_diff(fast.slice(0, 2, 3), single), 1e-5);
+}
+
+TEST(TemosNet, KeptFirstBlocksGiveTheSameMotionsAtEveryLength) {
+    TemosArch arch;
+    arch.latent_dim = 32;
+    arch.ff_size = 64;
+    arch.num_layers = 2;
+    torch::manual_seed(7);
+    tv::net::MotionDecoder dec(arch);
+    torch::manual_seed(7);
+    tv::net::MotionDecoder fresh(arch);  // the same weights, nothing kept
+    dec->eval();
+    fresh->eval();
+    auto z = torch::randn({2, 32});
+    c10::InferenceMode guard;
+    std::map<int64_t, torch::Tensor> uncached;
+    const std::vector<int64_t> lengths = {40, 50, 40, 1500, 2000, 700, 50, 40};  // more rows than are kept
+    for (int64_t t : lengths) uncached[t] = dec->decode_same_length(z, t);
+    dec->keep_first_block_per_length();
+    for (int64_t t : lengths) EXPECT_EQ(max_abs_diff(dec->decode_same_length(z, t), uncached[t]), 0.0) << t << " frames";
+    // bf16 forgets the kept blocks: its results equal the uncached bf16 decoder's.
+    dec->set_bf16(true);
+    fresh->set_bf16(true);
+    EXPECT_EQ(max_abs_diff(dec->decode_same_length(z, 40), fresh->decode_same_length(z, 40)), 0.0);
 }
 
 TEST(TemosNet, KeyPaddingMasksMakePaddingInvisible) {

@@ -29,6 +29,12 @@ void randomise(torch::nn::Module& m) {
     for (auto& p : m.parameters()) p.normal_(0, 0.3);
 }
 
+// Scales one weight in place. The packed copy does not see it: that tells which path ran.
+void change_weight(torch::nn::Module& m, const std::string& name) {
+    torch::NoGradGuard no_grad;
+    m.named_parameters()[name].mul_(2);
+}
+
 TEST(PackedEncoderLayer, EncoderStackMatchesLibTorchForEveryRowCount) {
     if (!PackedEncoderLayer::usable(64, 96, 4)) GTEST_SKIP() << "skipped: this CPU has no AVX-512F";
     for (const std::string activation : {"gelu", "relu"}) {
@@ -36,18 +42,34 @@ TEST(PackedEncoderLayer, EncoderStackMatchesLibTorchForEveryRowCount) {
         net::EncoderStack stack(small_arch(activation));
         randomise(*stack);
         stack->eval();
+        stack->pack_for_inference();
+        ASSERT_TRUE(stack->packed());
         torch::NoGradGuard no_grad;
         for (int rows = 1; rows <= PackedEncoderLayer::kMaxRows; ++rows) {
             const auto x = torch::randn({1, rows, 64});
-            stack->pack_for_inference();
-            ASSERT_TRUE(stack->packed());
             const auto packed = stack->forward(x);
             torch::GradMode::set_enabled(true);  // with gradients the LibTorch path runs
-            const auto reference = stack->forward(x).detach();
+            const auto reference = stack->forward(x);
             torch::GradMode::set_enabled(false);
-            EXPECT_LT(max_abs_diff(packed, reference), 2e-5) << activation << ", " << rows << " rows";
-            EXPECT_FALSE(packed.requires_grad());
+            EXPECT_TRUE(reference.requires_grad());
+            EXPECT_LT(max_abs_diff(packed, reference.detach()), 2e-5) << activation << ", " << rows << " rows";
         }
+        // An all-true mask is no padding: the packed path too.
+        const auto x = torch::randn({1, 7, 64});
+        const auto before = stack->forward(x);
+        EXPECT_EQ(max_abs_diff(stack->forward(x, torch::ones({1, 7}, torch::kBool)), before), 0.0);
+        // The packed path ran: a weight changed afterwards is not seen without gradients, and is with.
+        change_weight(*stack, "layers.0.linear1.weight");
+        EXPECT_EQ(max_abs_diff(stack->forward(x), before), 0.0);
+        torch::GradMode::set_enabled(true);
+        EXPECT_GT(max_abs_diff(stack->forward(x).detach(), before), 1e-3);
+        torch::GradMode::set_enabled(false);
+        // Packing again picks the change up.
+        stack->pack_for_inference();
+        torch::GradMode::set_enabled(true);
+        const auto changed = stack->forward(x).detach();
+        torch::GradMode::set_enabled(false);
+        EXPECT_LT(max_abs_diff(stack->forward(x), changed), 2e-5);
     }
 }
 
@@ -95,10 +117,15 @@ TEST(PackedEncoderLayer, DistilBertMatchesLibTorch) {
     const auto reference = bert->forward(ids, {});
     bert->pack_for_inference();
     ASSERT_TRUE(bert->packed());
-    EXPECT_LT(max_abs_diff(bert->forward(ids, {}), reference), 2e-5);
-    bert->set_bf16(true);  // drops the packed copy: bf16 weights differ from it
+    const auto packed = bert->forward(ids, {});
+    EXPECT_LT(max_abs_diff(packed, reference), 2e-5);
+    // The packed path ran: a weight changed afterwards is not seen.
+    change_weight(*bert, "transformer.layer.1.ffn.lin2.weight");
+    EXPECT_EQ(max_abs_diff(bert->forward(ids, {}), packed), 0.0);
+    bert->set_bf16(true);  // drops the packed copy
     EXPECT_FALSE(bert->packed());
-    EXPECT_GT(max_abs_diff(bert->forward(ids, {}), reference), 0.0);
+    bert->pack_for_inference();  // and does not pack bf16 weights
+    EXPECT_FALSE(bert->packed());
 }
 
 }  // namespace

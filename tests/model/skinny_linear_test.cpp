@@ -60,6 +60,12 @@ TEST(SkinnyLinear, SplittingTheColumnsBetweenThreadsGivesTheSameBits) {
     ASSERT_EQ(parts.size(), 1u);
     EXPECT_EQ(parts[0].second, kOut / 32) << "the work is split by pairs of 16-column panels";
     EXPECT_EQ(serial, split);
+    // A part computes its own columns and no others.
+    std::vector<float> first_part(kRows * kOut, -1.0f);
+    lin.apply(x.data(), kRows, first_part.data(), [](int, const std::function<void(int, int)>& body) { body(0, 2); });
+    for (int m = 0; m < kRows; ++m)
+        for (int n = 0; n < kOut; ++n)
+            ASSERT_EQ(first_part[m * kOut + n], n < 64 ? serial[m * kOut + n] : -1.0f) << m << ", " << n;
 }
 
 }  // namespace

@@ -1,10 +1,8 @@
-// bulk_cli.cpp: many motion files in one process (--render-each, --export-each, --contact-sheet)
-// and the whole-process benchmark (--bench-startup).
+// bulk_cli.cpp: many motion files in one process (--render-each, --export-each, --contact-sheet).
 //
 // Previewing a dataset one process per clip pays the start-up for every clip; here one renderer
 // context serves every input. Each input is its own request: its files land whole or not at all
 // (output_transaction.h), and an input that fails is reported by name while the others go on.
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,7 +12,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <set>
 
 #include "app/commands.h"
 #include "motion/error.h"
@@ -34,8 +31,6 @@ namespace tv {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string each_path(const std::string& pattern, const std::string& name) {
     std::string out = pattern;
@@ -93,7 +88,6 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
         if (file_extension(p.contact_sheet) != ".png")
             throw InputError("--contact-sheet: expected a .png file, got '" + p.contact_sheet + "'");
         check_output_path(p.contact_sheet);
-        check_output_is_not_input(p.contact_sheet, inputs);
     }
     std::map<std::string, std::string> by_name;
     for (const std::string& in : inputs) {
@@ -103,24 +97,15 @@ void check_bulk_request(const CliParams& p, const std::vector<std::string>& inpu
                              "', so their outputs would overwrite each other");
     }
     // No output may replace an input (--export-each in the inputs' own folder with their format).
-    std::set<std::pair<dev_t, ino_t>> input_files;
+    std::vector<std::string> outputs = {p.contact_sheet};
     for (const std::string& in : inputs) {
-        struct stat st {};
-        if (::stat(in.c_str(), &st) == 0) input_files.insert({st.st_dev, st.st_ino});
-    }
-    for (const std::string& in : inputs) {
-        std::vector<std::string> outputs;
         if (!p.render_each.empty()) outputs.push_back((fs::path(p.render_each) / (motion_file_label(in) + ".png")).string());
         if (!p.export_each.empty()) {
             outputs.push_back(each_path(p.export_each, motion_file_label(in)));
             if (file_extension(outputs.back()) == ".gltf") outputs.push_back(gltf_bin_path(outputs.back()));
         }
-        for (const std::string& out : outputs) {
-            struct stat st {};
-            if (::stat(out.c_str(), &st) == 0 && input_files.count({st.st_dev, st.st_ino}))
-                throw InputError(out + ": is also an input; writing it would destroy the input (choose another folder)");
-        }
     }
+    check_outputs_are_not_inputs(outputs, inputs);
 }
 
 // The inputs' names as the sheet captions them, minus the prefix all share ("dataset-1_").

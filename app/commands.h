@@ -5,6 +5,7 @@
 // file of app/ and is a thin layer over the motion and renderer libraries.
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -40,10 +41,13 @@ Image render_still(HeadlessRenderer& renderer, const Scene& scene, const CliPara
 bool wants_bulk(const CliParams& params);
 int run_bulk(const CliParams& params);
 
-// --bench-startup: whole-process times and bulk stills per second (bulk_cli.cpp).
+// --bench-startup: whole-process times and bulk stills per second (bench_startup_cli.cpp).
 int run_bench_startup(const CliParams& params);
 
 // The motion files a --motion argument names: the file itself, or a folder's motion files, sorted.
 std::vector<std::string> expand_motion_inputs(const std::vector<std::string>& args);
+
+// Seconds from t0 to now, for the timings the commands print (render_cli.cpp).
+double seconds_since(std::chrono::steady_clock::time_point t0);
 
 }  // namespace tv

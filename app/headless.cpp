@@ -53,8 +53,7 @@ int run_headless(const CliParams& request) {
     if (wants_render(params)) check_render_request(params);
     std::vector<std::string> inputs = params.motion_files;
     inputs.insert(inputs.end(), params.interpolate.begin(), params.interpolate.end());
-    for (const std::string& output : {params.export_path, params.render_path, params.video_path})
-        if (!output.empty()) check_output_is_not_input(output, inputs);
+    check_outputs_are_not_inputs({params.export_path, params.render_path, params.video_path}, inputs);
 
     const std::vector<Motion> motions = gather_motions(params);
     if (params.info)

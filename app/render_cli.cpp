@@ -31,6 +31,11 @@
 #include "renderer/synthetic_motion.h"
 
 namespace tv {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 namespace {
 
 // Memory one image needs: the FBO (colour + depth, 8 bytes per supersampled pixel), the RGBA
@@ -95,10 +100,6 @@ Scene build_scene(const std::vector<Motion>& motions, const CliParams& params) {
 
 void log_verbose(const CliParams& params, const std::string& line) {
     if (params.verbose) std::fprintf(stderr, "temos-viz: %s\n", line.c_str());
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // 'text' for sh, with embedded single quotes escaped.

@@ -1,6 +1,7 @@
 // file_io.cpp: whole-file reads and write-to-temporary-then-rename.
 #include "motion/file_io.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "motion/error.h"
@@ -61,11 +63,19 @@ void check_output_path(const std::string& path) {
         throw_input_error(path, 0, "output directory '" + parent.string() + "' is not writable");
 }
 
-void check_output_is_not_input(const std::string& output, const std::vector<std::string>& inputs) {
-    std::error_code ec;
-    for (const std::string& input : inputs)
-        if (fs::equivalent(output, input, ec))
-            throw_input_error(output, 0, "is also an input ('" + input + "'); writing it would destroy the input");
+void check_outputs_are_not_inputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+    std::map<std::pair<dev_t, ino_t>, std::string> input_files;
+    for (const std::string& input : inputs) {
+        struct stat st {};
+        if (::stat(input.c_str(), &st) == 0) input_files.emplace(std::make_pair(st.st_dev, st.st_ino), input);
+    }
+    for (const std::string& output : outputs) {
+        struct stat st {};
+        if (output.empty() || ::stat(output.c_str(), &st) != 0) continue;
+        const auto it = input_files.find({st.st_dev, st.st_ino});
+        if (it != input_files.end())
+            throw_input_error(output, 0, "is also an input ('" + it->second + "'); writing it would destroy the input");
+    }
 }
 
 void write_file_atomically(const std::string& path, const std::string& bytes) {

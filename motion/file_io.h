@@ -30,9 +30,10 @@ void write_file_atomically(const std::string& path, const std::string& bytes);
 // expensive work. Throws InputError.
 void check_output_path(const std::string& path);
 
-// Throws InputError when `output` is the same file as one of `inputs` (same device and inode,
-// symlinks resolved): an export over its own source would destroy it.
-void check_output_is_not_input(const std::string& output, const std::vector<std::string>& inputs);
+// Throws InputError when one of `outputs` is the same file as one of `inputs` (same device and
+// inode, symlinks resolved): an export over its own source would destroy it. Empty outputs are
+// skipped. Each file is looked up once, so a bulk request's thousands of inputs stay cheap.
+void check_outputs_are_not_inputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 
 // Lower-case extension with the dot (".npy"), or "" when there is none.
 std::string file_extension(const std::string& path);

@@ -151,7 +151,6 @@ std::shared_ptr<PackedEncoderLayer> pack_layer(const LayerTensors& t) {
 
 // Packed copies of all the layers, or none when one of them cannot be packed.
 std::vector<std::shared_ptr<PackedEncoderLayer>> pack_layers(const std::vector<LayerTensors>& layers) {
-    torch::NoGradGuard no_grad;
     std::vector<std::shared_ptr<PackedEncoderLayer>> packed;
     for (const LayerTensors& layer : layers) {
         packed.push_back(pack_layer(layer));
@@ -483,12 +482,10 @@ torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int6
     } else {
         shared = first.norm1(pe + first.self_attn->forward(pe));
         if (keep_first_block_) {
-            if (first_block_rows_ + T > kFirstBlockRows) {  // a window's slider visits many lengths
-                first_block_.clear();
-                first_block_rows_ = 0;
-            }
+            int64_t kept_rows = 0;  // the keys are the lengths
+            for (const auto& entry : first_block_) kept_rows += entry.first;
+            if (kept_rows + T > kFirstBlockRows) first_block_.clear();  // a window's slider visits many lengths
             first_block_.emplace(T, shared);
-            first_block_rows_ += T;
         }
     }
     auto x = first.after_self_attention(shared.expand({B, T, D}), z);
@@ -499,12 +496,10 @@ torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int6
 void MotionDecoderImpl::keep_first_block_per_length() {
     keep_first_block_ = true;
     first_block_.clear();
-    first_block_rows_ = 0;
 }
 
 void MotionDecoderImpl::set_bf16(bool on) {
     first_block_.clear();
-    first_block_rows_ = 0;
     for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) {
         auto& l = seqTransDecoder->layer(i);
         to_bf16(l.linear1, on);

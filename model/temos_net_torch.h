@@ -242,7 +242,6 @@ private:
     static constexpr int64_t kFirstBlockRows = 4096;  // kept frames in all; 4 MB at latent 256
     bool keep_first_block_ = false;
     std::map<int64_t, torch::Tensor> first_block_;  // frames -> [1, T, D]
-    int64_t first_block_rows_ = 0;
 };
 TORCH_MODULE(MotionDecoder);
 

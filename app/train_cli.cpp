@@ -31,6 +31,8 @@ const char* kTrainUsage =
     "  --resume            continue from BUNDLE/checkpoint\n"
     "  --quick             small model on bandai-namco-1 for about 3 minutes (CI smoke test)\n"
     "  --layers L --latent D --ff F --heads H   architecture (default 6 / 256 / 1024 / 4)\n"
+    "  --decoder-film      the latent also scales and shifts the decoder's time queries (not in the\n"
+    "                      release; helps periodic motion such as waves keep their phase)\n"
     "  --batch B           batch size (default 32)      --lr X   learning rate (default 1e-4)\n"
     "  --word-dropout P    drop each word of a training sentence with probability P, keeping at least\n"
     "                      one (default 0, as the paper; the default model used 0.1 in its last phase)\n"
@@ -306,6 +308,8 @@ int run_train(const std::vector<std::string>& args) {
         } else if (a == "--heads") {
             o.arch.heads = static_cast<int>(r.integer(a, 1, 64));
             arch_given = true;
+        } else if (a == "--decoder-film") {
+            o.arch.query_film = true;
         } else if (a == "--batch") {
             o.batch = static_cast<int>(r.integer(a, 1, 4096));
         } else if (a == "--lr") {
@@ -374,7 +378,8 @@ int run_train(const std::vector<std::string>& args) {
         // --quick sets a small architecture; explicit sizes given after it still win.
         TrainOptions q = o;
         apply_quick_settings(q, max_minutes_given);
-        if (!arch_given) {
+        if (!arch_given) {  // the sizes; --decoder-film is kept
+            q.arch.query_film = o.arch.query_film;
             o.arch = q.arch;
         }
         o.vocab_rank = q.vocab_rank;

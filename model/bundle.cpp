@@ -169,6 +169,7 @@ BundleConfig parse_bundle_config(const std::string& json_text, const std::string
     arch.activation = a.choice("activation", {"gelu", "relu"});
     arch.nfeats = a.integer("nfeats", 1, 1 << 16);
     arch.max_frames = a.integer("max_frames", 1, 1 << 20);
+    if (a.has("decoder_queries")) arch.decoder_queries = a.choice("decoder_queries", {"positional", "latent_film"});
     if (arch.latent_dim % arch.num_heads != 0)
         a.fail("num_heads", std::to_string(arch.num_heads) + " does not divide latent_dim " +
                                 std::to_string(arch.latent_dim));
@@ -235,7 +236,8 @@ std::string bundle_config_to_json(const BundleConfig& c) {
     root["architecture"] = {{"latent_dim", a.latent_dim}, {"ff_size", a.ff_size},
                             {"num_heads", a.num_heads},   {"num_layers", a.num_layers},
                             {"dropout", a.dropout},       {"activation", a.activation},
-                            {"nfeats", a.nfeats},         {"max_frames", a.max_frames}};
+                            {"nfeats", a.nfeats},         {"max_frames", a.max_frames},
+                            {"decoder_queries", a.decoder_queries}};
     const TextEncoderConfig& t = c.text_encoder;
     json te = {{"kind", text_encoder_kind_name(t.kind)}};
     if (t.kind == TextEncoderKind::kDistilBert) {

@@ -19,7 +19,8 @@
 //   { "format": "temos-viz-bundle", "format_version": 1, "provenance": "..." (optional),
 //     "weights": "weights.safetensors",
 //     "architecture": { "latent_dim": 256, "ff_size": 1024, "num_heads": 4, "num_layers": 6,
-//                       "dropout": 0.1, "activation": "gelu", "nfeats": 64, "max_frames": 5000 },
+//                       "dropout": 0.1, "activation": "gelu", "nfeats": 64, "max_frames": 5000,
+//                       "decoder_queries": "positional" },
 //     "text_encoder": { "kind": "distilbert",
 //                       "distilbert": { "vocab_size": 30522, "dim": 768, "num_layers": 6,
 //                                       "num_heads": 12, "hidden_dim": 3072, "max_positions": 512,
@@ -61,6 +62,11 @@ struct ArchitectureConfig {
     std::string activation = "gelu"; // "gelu" (exact erf) or "relu"
     int nfeats = 64;            // motion feature width
     int max_frames = 5000;      // length of the positional-encoding buffers "pe"
+    // What the decoder's time queries are: "positional" (the release: the sinusoidal encoding
+    // alone, z reaches the frames only as the one memory token) or "latent_film" (the encoding
+    // scaled and shifted per channel by a linear map of z, see model/temos_net.h). Optional in
+    // config.json; absent means "positional".
+    std::string decoder_queries = "positional";
 };
 
 // The text encoder kind is an enumerated string in config.json ("distilbert", "glove").

@@ -257,7 +257,8 @@ std::string Temos::summary() const {
     const auto& a = impl_->arch;
     std::ostringstream s;
     s << "TEMOS, text encoder " << a.text_kind << " (width " << a.text_width << "), latent " << a.latent_dim << ", "
-      << a.num_layers << " layers x " << a.num_heads << " heads, ff " << a.ff_size << "; "
+      << a.num_layers << " layers x " << a.num_heads << " heads, ff " << a.ff_size
+      << (a.decoder_query_film ? ", decoder queries modulated by the latent" : "") << "; "
       << impl_->bundle.config.provenance;
     return s.str();
 }

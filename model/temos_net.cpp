@@ -84,6 +84,7 @@ TemosArch temos_arch_from_config(const BundleConfig& c) {
     t.dropout = a.dropout;
     t.nfeats = a.nfeats;
     t.max_positions = a.max_frames;
+    t.decoder_query_film = a.decoder_queries == "latent_film";
     t.text_kind = text_encoder_kind_name(c.text_encoder.kind);
     if (c.text_encoder.kind == TextEncoderKind::kDistilBert) {
         const auto& d = c.text_encoder.distilbert;
@@ -109,6 +110,7 @@ std::vector<TensorSpec> temos_expected_tensors(const TemosArch& a, bool include_
     add(out, "motionencoder.logvar_token", {a.latent_dim});
     add_encoder_layers(out, "motionencoder.seqTransEncoder", a);
 
+    if (a.decoder_query_film) add_linear(out, "motiondecoder.query_film", 2 * a.latent_dim, a.latent_dim);
     for (int64_t l = 0; l < a.num_layers; ++l) {
         const std::string p = "motiondecoder.seqTransDecoder.layers." + std::to_string(l);
         add_attention(out, p + ".self_attn", a.latent_dim);

@@ -27,6 +27,14 @@ struct TemosArch {
     std::string activation = "gelu";  // feed-forward activation: "gelu" (exact erf) or "relu"
     int64_t nfeats = 64;           // rifke features per frame
     int64_t max_positions = 5000;  // rows of the sinusoidal table `pe`
+    // Not in the release (which is false): the decoder's time queries PE(t) become
+    // PE(t) * (1 + gamma(z)) + beta(z), [gamma, beta] = motiondecoder.query_film(z), a Linear
+    // latent_dim -> 2 latent_dim initialised to zero. Without it z reaches the frames only through
+    // cross-attention to one memory token, which adds the same vector to every frame, so the
+    // phase of a periodic motion must be built by the nonlinearities; with it the first linear
+    // map already sees a z-dependent mix of the sinusoids, i.e. any phase and amplitude per
+    // frequency. config.json "decoder_queries": "latent_film".
+    bool decoder_query_film = false;
 
     // Text encoder kind: "distilbert" (the official frozen DistilBERT) or another registered kind
     // (e.g. "glove" from the training issue). text_width is the width of the backbone's per-token

@@ -456,6 +456,12 @@ LatentDistribution MotionEncoderImpl::forward(const torch::Tensor& features, con
 }
 
 MotionDecoderImpl::MotionDecoderImpl(const TemosArch& a) : arch(a) {
+    if (a.decoder_query_film) {
+        query_film = register_module("query_film", make_linear(a.latent_dim, 2 * a.latent_dim));
+        torch::NoGradGuard no_grad;  // zero: the decoder starts as the release's
+        query_film->weight.zero_();
+        query_film->bias.zero_();
+    }
     seqTransDecoder = register_module("seqTransDecoder", DecoderStack(a));
     final_layer = register_module("final_layer", make_linear(a.latent_dim, a.nfeats));
 }
@@ -463,17 +469,31 @@ MotionDecoderImpl::MotionDecoderImpl(const TemosArch& a) : arch(a) {
 torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Tensor& valid) {
     const int64_t B = z.size(0), T = valid.size(1), D = arch.latent_dim;
     TORCH_CHECK(T <= arch.max_positions, "at most ", arch.max_positions, " frames");
-    auto x = positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0).expand({B, T, D});
+    auto x = time_queries(z, T);
+    if (x.size(0) != B) x = x.expand({B, T, D});
     x = maybe_dropout(x, arch.dropout, is_training());
     for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z, valid);
     auto out = linear_any(x, final_layer);
     return out.masked_fill(valid.logical_not().unsqueeze(-1), 0.0);
 }
 
+torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T) {
+    const int64_t D = arch.latent_dim;
+    auto pe = positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);  // [1, T, D]
+    if (!query_film) return pe;
+    auto film = query_film(z).unsqueeze(1);  // [B, 1, 2D]
+    return pe * (1.0 + film.slice(2, 0, D)) + film.slice(2, D, 2 * D);
+}
+
 torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int64_t T) {
     const int64_t B = z.size(0), D = arch.latent_dim;
     TORCH_CHECK(T >= 1 && T <= arch.max_positions, "frames must be in 1..", arch.max_positions);
-    auto pe = positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);  // [1, T, D]
+    if (query_film) {  // the queries differ per sample: no block is shared
+        auto x = time_queries(z, T);
+        for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z);
+        return linear_any(x, final_layer);
+    }
+    auto pe = time_queries(z, T);  // [1, T, D]: the encoding alone
     auto& first = seqTransDecoder->layer(0);
     // Layer 0's self-attention block depends on the positional encoding only.
     torch::Tensor shared;

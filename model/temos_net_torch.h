@@ -213,7 +213,8 @@ public:
 };
 TORCH_MODULE(MotionEncoder);
 
-// motiondecoder: zeros + PE queries, one memory token z, six decoder layers, final_layer.
+// motiondecoder: zeros + PE queries (optionally modulated by z, TemosArch::decoder_query_film),
+// one memory token z, six decoder layers, final_layer.
 class MotionDecoderImpl : public torch::nn::Module {
 public:
     explicit MotionDecoderImpl(const TemosArch& arch);
@@ -233,12 +234,16 @@ public:
     // changing the weights (it forgets what it kept; set_bf16 does too).
     void keep_first_block_per_length();
 
+    torch::nn::Linear query_film{nullptr};  // only with arch.decoder_query_film
     DecoderStack seqTransDecoder{nullptr};
     torch::nn::Linear final_layer{nullptr};
     TemosArch arch;
     bool bf16 = false;
 
 private:
+    // [1 or B, T, D]: the sinusoidal encoding, modulated by z with arch.decoder_query_film.
+    torch::Tensor time_queries(const torch::Tensor& z, int64_t frames);
+
     static constexpr int64_t kFirstBlockRows = 4096;  // kept frames in all; 4 MB at latent 256
     bool keep_first_block_ = false;
     std::map<int64_t, torch::Tensor> first_block_;  // frames -> [1, T, D]

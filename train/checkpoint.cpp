@@ -33,7 +33,13 @@ void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
         throw InputError("--init: " + o.init_from + " has layers " + std::to_string(a.num_layers) + ", latent " +
                          std::to_string(a.latent_dim) + ", ff " + std::to_string(a.ff_size) + ", heads " +
                          std::to_string(a.num_heads) + ", unlike the options");
+    const bool adds_film = o.arch.query_film && a.decoder_queries != "latent_film";
+    if (!o.arch.query_film && a.decoder_queries == "latent_film")
+        throw InputError("--init: " + o.init_from + " has a latent-modulated decoder: add --decoder-film");
     for (auto& p : model.named_parameters(true)) {
+        // Adding --decoder-film to a bundle without it keeps its zero-initialised modulation:
+        // training starts from exactly the bundle's function.
+        if (adds_film && p.key().rfind("motiondecoder.query_film.", 0) == 0) continue;
         const TensorInfo* info = bundle.weights.find(p.key());
         if (!info) throw InputError("--init: " + o.init_from + " has no tensor '" + p.key() + "'");
         if (info->numel() != p.value().numel())
@@ -87,6 +93,7 @@ void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const M
     cfg.architecture.ff_size = o.arch.ff;
     cfg.architecture.num_heads = o.arch.heads;
     cfg.architecture.num_layers = o.arch.layers;
+    cfg.architecture.decoder_queries = o.arch.query_film ? "latent_film" : "positional";
     cfg.architecture.dropout = o.dropout;
     cfg.text_encoder.kind = TextEncoderKind::kGlove;
     cfg.text_encoder.glove.vocab_size = table.size();
@@ -150,7 +157,8 @@ void save_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim:
     state["model_file"] = model_file;
     state["optimizer_file"] = optimizer_file;
     state["options"] = {{"layers", o.arch.layers}, {"latent", o.arch.latent}, {"ff", o.arch.ff},
-                        {"heads", o.arch.heads}, {"seed", o.seed}, {"batch", o.batch}, {"lr", o.lr}};
+                        {"heads", o.arch.heads}, {"decoder_film", o.arch.query_film}, {"seed", o.seed},
+                        {"batch", o.batch},      {"lr", o.lr}};
     state["history"] = history_json(c.history);
     write_file_atomically((fs::path(dir) / "state.json").string(), state.dump(1));
     // The new state names the new files; the previous checkpoint's files can go.
@@ -173,9 +181,10 @@ CheckpointState load_checkpoint(const std::string& dir, net::TemosNet& model, to
     }
     const auto& a = state.at("options");
     if (a.at("layers") != o.arch.layers || a.at("latent") != o.arch.latent || a.at("ff") != o.arch.ff ||
-        a.at("heads") != o.arch.heads)
+        a.at("heads") != o.arch.heads || a.value("decoder_film", false) != o.arch.query_film)
         throw InputError("--resume: the checkpoint's architecture (layers " + a.at("layers").dump() + ", latent " +
                          a.at("latent").dump() + ", ff " + a.at("ff").dump() + ", heads " + a.at("heads").dump() +
+                         ", decoder film " + a.value("decoder_film", nlohmann::json(false)).dump() +
                          ") differs from the options");
     torch::load(model, (fs::path(dir) / state.value("model_file", std::string("model.pt"))).string());
     torch::load(optimizer, (fs::path(dir) / state.value("optimizer_file", std::string("optimizer.pt"))).string());

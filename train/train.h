@@ -33,13 +33,14 @@
 
 namespace tv {
 
-// The architecture sizes `temos-viz train` takes (--layers, --latent, --ff, --heads); the defaults are
-// the paper's.
+// The architecture `temos-viz train` takes (--layers, --latent, --ff, --heads, --decoder-film); the
+// defaults are the paper's.
 struct ArchSizes {
     int layers = 6;
     int latent = 256;
     int ff = 1024;
     int heads = 4;
+    bool query_film = false;  // --decoder-film: TemosArch::decoder_query_film
 };
 
 struct TrainOptions {

@@ -64,6 +64,7 @@ TEST(Bundle, ConfigRoundTripsExactly) {
     EXPECT_EQ(r.architecture.num_layers, 6);
     EXPECT_EQ(r.architecture.dropout, 0.1);
     EXPECT_EQ(r.architecture.activation, "gelu");
+    EXPECT_EQ(r.architecture.decoder_queries, "positional");
     EXPECT_EQ(r.text_encoder.kind, tv::TextEncoderKind::kDistilBert);
     EXPECT_EQ(r.text_encoder.distilbert.vocab_size, 30522);
     EXPECT_EQ(r.text_encoder.distilbert.layer_norm_eps, 1e-12);
@@ -84,6 +85,14 @@ TEST(Bundle, ConfigRoundTripsExactly) {
     EXPECT_EQ(gr.text_encoder.kind, tv::TextEncoderKind::kGlove);
     EXPECT_EQ(gr.text_encoder.glove.vocab_size, 4000);
     EXPECT_EQ(gr.text_encoder.files[0].second, "glove_words.txt");
+
+    tv::BundleConfig f = c;
+    f.architecture.decoder_queries = "latent_film";
+    EXPECT_EQ(tv::parse_bundle_config(tv::bundle_config_to_json(f), "mem").architecture.decoder_queries, "latent_film");
+    // Bundles written before the field existed have the release's decoder.
+    EXPECT_EQ(tv::parse_bundle_config(edited([](json& j) { j["architecture"].erase("decoder_queries"); }), "m")
+                  .architecture.decoder_queries,
+              "positional");
 }
 
 TEST(Bundle, ConfigErrorsNameTheField) {
@@ -97,6 +106,8 @@ TEST(Bundle, ConfigErrorsNameTheField) {
                "field 'architecture.latent_dim': 0 is outside");
     EXPECT_HAS(parse_error([](json& j) { j["architecture"]["activation"] = "swish"; }),
                "field 'architecture.activation': \"swish\" is not one of \"gelu\", \"relu\"");
+    EXPECT_HAS(parse_error([](json& j) { j["architecture"]["decoder_queries"] = "film"; }),
+               "field 'architecture.decoder_queries': \"film\" is not one of \"positional\", \"latent_film\"");
     EXPECT_HAS(parse_error([](json& j) { j["architecture"]["dropout"] = 1.5; }),
                "field 'architecture.dropout'");
     EXPECT_HAS(parse_error([](json& j) { j["text_encoder"]["kind"] = "clip"; }),

@@ -4,6 +4,7 @@
 // positional encoding values), the single-memory-token property of the decoder's cross-attention,
 // that the fast inference paths equal the general (training) paths, key-padding invariance,
 // train/eval behaviour, and the API's input validation on a tiny bundle written here.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <fstream>
@@ -161,6 +162,48 @@ TEST(TemosNet, KeptFirstBlocksGiveTheSameMotionsAtEveryLength) {
     dec->set_bf16(true);
     fresh->set_bf16(true);
     EXPECT_EQ(max_abs_diff(dec->decode_same_length(z, 40), fresh->decode_same_length(z, 40)), 0.0);
+}
+
+TEST(TemosNet, LatentFilmStartsAsTheReleaseDecoderAndThenDependsOnZPerFrame) {
+    TemosArch arch = tiny_arch();
+    torch::manual_seed(3);
+    tv::net::MotionDecoder plain(arch);
+    arch.decoder_query_film = true;
+    torch::manual_seed(3);
+    tv::net::MotionDecoder film(arch);
+    // One more tensor, [2D, D], listed as the module has it.
+    const auto specs = tv::temos_expected_tensors(arch, false);
+    std::vector<std::string> listed, registered;
+    for (const auto& s : specs)
+        if (s.name.rfind("motiondecoder.", 0) == 0) listed.push_back(s.name.substr(14));
+    for (const auto& p : film->named_parameters()) registered.push_back(p.key());
+    std::sort(listed.begin(), listed.end());
+    std::sort(registered.begin(), registered.end());
+    EXPECT_EQ(listed, registered);
+    EXPECT_EQ(film->query_film->weight.sizes(), (std::vector<int64_t>{32, 16}));
+    EXPECT_EQ(tv::temos_param_counts(arch).motion_decoder - tv::temos_param_counts(tiny_arch()).motion_decoder,
+              32 * 16 + 32);
+
+    plain->eval();
+    film->eval();
+    {
+        torch::NoGradGuard no_grad;  // the same weights as `plain` for every shared tensor
+        auto theirs = plain->named_parameters();
+        for (auto& p : film->named_parameters())
+            if (theirs.contains(p.key())) p.value().copy_(theirs[p.key()]);
+    }
+    auto z = torch::randn({3, 16});
+    c10::InferenceMode guard;
+    // Zero-initialised modulation: exactly the release's decoder.
+    EXPECT_LT(max_abs_diff(film->decode_same_length(z, 30), plain->decode_same_length(z, 30)), 1e-6);
+    // Trained (here: random) modulation: the fast path equals the general one, batched equals
+    // one by one, and the motion now differs from the release decoder's.
+    film->query_film->weight.normal_(0.0, 0.5);
+    film->query_film->bias.normal_(0.0, 0.5);
+    auto fast = film->decode_same_length(z, 30);
+    EXPECT_LT(max_abs_diff(fast, film->forward(z, torch::ones({3, 30}, torch::kBool))), 1e-5);
+    EXPECT_LT(max_abs_diff(fast.slice(0, 1, 2), film->decode_same_length(z.slice(0, 1, 2), 30)), 1e-5);
+    EXPECT_GT(max_abs_diff(fast, plain->decode_same_length(z, 30)), 1e-2);
 }
 
 TEST(TemosNet, KeyPaddingMasksMakePaddingInvisible) {

@@ -60,6 +60,19 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     ASSERT_EQ(test::run_command(cmd + " --resume --max-minutes 0.1", &log), 0) << log;
     EXPECT_NE(log.find("resume: from epoch"), std::string::npos) << log;
 
+    // --decoder-film on top of it: the new modulation starts at zero (the decoder test shows that
+    // this is the same function), trains, and the bundle says so. The other way round, and a
+    // resume with a different decoder, are refused.
+    const std::string film = dir + "/film";
+    const std::string film_cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --cache " + dir +
+                                 "/cache.bin --glove " + glove + " --max-minutes 0.1 --threads 1 --decoder-film";
+    ASSERT_EQ(test::run_command(film_cmd + " --init " + out + " --out " + film, &log), 0) << log;
+    EXPECT_EQ(Temos::load(film)->config().architecture.decoder_queries, "latent_film");
+    EXPECT_EQ(test::run_command(cmd + " --init " + film + " --out " + dir + "/unfilm", &log), 2) << log;
+    EXPECT_NE(log.find("has a latent-modulated decoder: add --decoder-film"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --resume --out " + out, &log), 2) << log;
+    EXPECT_NE(log.find("decoder film false) differs from the options"), std::string::npos) << log;
+
     // The evaluation runs on it and prints the table.
     ASSERT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " eval --model " + out + " --data " + folder +
                                     " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 1 --recognisers 2",

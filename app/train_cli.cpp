@@ -151,6 +151,8 @@ void log_line(const std::string& s) {
 
 // --bench: the same training step in C++ and in PyTorch eager, as a ratio.
 int run_train_bench(const TrainOptions& o) {
+    if (o.arch.query_film)
+        throw InputError("--bench: the PyTorch reference step has the release's decoder; leave out --decoder-film");
     StepBenchmark b;
     b.arch = o.arch;
     b.batch = o.batch;
@@ -378,15 +380,16 @@ int run_train(const std::vector<std::string>& args) {
         // --quick sets a small architecture; explicit sizes given after it still win.
         TrainOptions q = o;
         apply_quick_settings(q, max_minutes_given);
-        if (!arch_given) {  // the sizes; --decoder-film is kept
-            q.arch.query_film = o.arch.query_film;
-            o.arch = q.arch;
-        }
+        if (!arch_given) o.arch = q.arch;  // the sizes (q is a copy of o: --decoder-film is kept)
         o.vocab_rank = q.vocab_rank;
         o.max_minutes = q.max_minutes;
     }
     if (bench) return run_train_bench(o);
-    if (bench_scaling) return run_train_bench_scaling(o, select_flags(args, {"--layers", "--latent", "--ff", "--heads"}, true));
+    if (bench_scaling) {
+        std::vector<std::string> arch_args = select_flags(args, {"--layers", "--latent", "--ff", "--heads"}, true);
+        if (o.arch.query_film) arch_args.push_back("--decoder-film");
+        return run_train_bench_scaling(o, arch_args);
+    }
     if (!bench_one.empty()) return run_bench_one(o, bench_one);
     if (nproc > 1) {
         if (o.distributed.world_size > 1)

@@ -110,7 +110,6 @@ std::vector<TensorSpec> temos_expected_tensors(const TemosArch& a, bool include_
     add(out, "motionencoder.logvar_token", {a.latent_dim});
     add_encoder_layers(out, "motionencoder.seqTransEncoder", a);
 
-    if (a.decoder_query_film) add_linear(out, "motiondecoder.query_film", 2 * a.latent_dim, a.latent_dim);
     for (int64_t l = 0; l < a.num_layers; ++l) {
         const std::string p = "motiondecoder.seqTransDecoder.layers." + std::to_string(l);
         add_attention(out, p + ".self_attn", a.latent_dim);
@@ -122,6 +121,7 @@ std::vector<TensorSpec> temos_expected_tensors(const TemosArch& a, bool include_
         add_norm(out, p + ".norm3", a.latent_dim);
     }
     add_linear(out, "motiondecoder.final_layer", a.nfeats, a.latent_dim);
+    if (a.decoder_query_film) add_linear(out, "motiondecoder.query_film", 2 * a.latent_dim, a.latent_dim);
     return out;
 }
 

@@ -456,14 +456,15 @@ LatentDistribution MotionEncoderImpl::forward(const torch::Tensor& features, con
 }
 
 MotionDecoderImpl::MotionDecoderImpl(const TemosArch& a) : arch(a) {
+    seqTransDecoder = register_module("seqTransDecoder", DecoderStack(a));
+    final_layer = register_module("final_layer", make_linear(a.latent_dim, a.nfeats));
+    // Last, so that the other layers draw the same random weights for a seed with or without it.
     if (a.decoder_query_film) {
         query_film = register_module("query_film", make_linear(a.latent_dim, 2 * a.latent_dim));
         torch::NoGradGuard no_grad;  // zero: the decoder starts as the release's
         query_film->weight.zero_();
         query_film->bias.zero_();
     }
-    seqTransDecoder = register_module("seqTransDecoder", DecoderStack(a));
-    final_layer = register_module("final_layer", make_linear(a.latent_dim, a.nfeats));
 }
 
 torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Tensor& valid) {

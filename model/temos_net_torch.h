@@ -234,9 +234,9 @@ public:
     // changing the weights (it forgets what it kept; set_bf16 does too).
     void keep_first_block_per_length();
 
-    torch::nn::Linear query_film{nullptr};  // only with arch.decoder_query_film
     DecoderStack seqTransDecoder{nullptr};
     torch::nn::Linear final_layer{nullptr};
+    torch::nn::Linear query_film{nullptr};  // only with arch.decoder_query_film
     TemosArch arch;
     bool bf16 = false;
 

@@ -508,6 +508,9 @@ def rifke_inverse(feats, mean, std):
 def bundle_model(bundle):
     with open(os.path.join(bundle, "config.json")) as f:
         cfg = json.load(f)
+    queries = cfg.get("architecture", {}).get("decoder_queries", "positional")
+    if queries != "positional":
+        raise SystemExit(f"{bundle}: decoder_queries '{queries}' is not the release's decoder, which this reference implements")
     state = load_safetensors(os.path.join(bundle, cfg.get("weights_file", "weights.safetensors")))
     model = Temos()
     own = model.state_dict()

@@ -483,7 +483,8 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     {
         std::ostringstream s;
         s << "model: layers " << o.arch.layers << ", latent " << o.arch.latent << ", ff " << o.arch.ff << ", heads "
-          << o.arch.heads << ", " << n_params << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay
+          << o.arch.heads << (o.arch.query_film ? ", decoder queries modulated by the latent" : "") << ", " << n_params
+          << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay
           << ", batch " << global_batch << (world > 1 ? " (" + world_label(world) + ")" : std::string()) << ", "
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");
         log(s.str());

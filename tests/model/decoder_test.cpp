@@ -4,7 +4,6 @@
 // positional encoding values), the single-memory-token property of the decoder's cross-attention,
 // that the fast inference paths equal the general (training) paths, key-padding invariance,
 // train/eval behaviour, and the API's input validation on a tiny bundle written here.
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <fstream>
@@ -170,15 +169,13 @@ TEST(TemosNet, LatentFilmStartsAsTheReleaseDecoderAndThenDependsOnZPerFrame) {
     tv::net::MotionDecoder plain(arch);
     arch.decoder_query_film = true;
     torch::manual_seed(3);
-    tv::net::MotionDecoder film(arch);
-    // One more tensor, [2D, D], listed as the module has it.
+    tv::net::MotionDecoder film(arch);  // the same seed draws the same weights for the shared layers
+    // One more tensor, [2D, D], listed in the module's order.
     const auto specs = tv::temos_expected_tensors(arch, false);
     std::vector<std::string> listed, registered;
     for (const auto& s : specs)
         if (s.name.rfind("motiondecoder.", 0) == 0) listed.push_back(s.name.substr(14));
     for (const auto& p : film->named_parameters()) registered.push_back(p.key());
-    std::sort(listed.begin(), listed.end());
-    std::sort(registered.begin(), registered.end());
     EXPECT_EQ(listed, registered);
     EXPECT_EQ(film->query_film->weight.sizes(), (std::vector<int64_t>{32, 16}));
     EXPECT_EQ(tv::temos_param_counts(arch).motion_decoder - tv::temos_param_counts(tiny_arch()).motion_decoder,
@@ -186,12 +183,6 @@ TEST(TemosNet, LatentFilmStartsAsTheReleaseDecoderAndThenDependsOnZPerFrame) {
 
     plain->eval();
     film->eval();
-    {
-        torch::NoGradGuard no_grad;  // the same weights as `plain` for every shared tensor
-        auto theirs = plain->named_parameters();
-        for (auto& p : film->named_parameters())
-            if (theirs.contains(p.key())) p.value().copy_(theirs[p.key()]);
-    }
     auto z = torch::randn({3, 16});
     c10::InferenceMode guard;
     // Zero-initialised modulation: exactly the release's decoder.

@@ -32,7 +32,7 @@ const char* kTrainUsage =
     "  --quick             small model on bandai-namco-1 for about 3 minutes (CI smoke test)\n"
     "  --layers L --latent D --ff F --heads H   architecture (default 6 / 256 / 1024 / 4)\n"
     "  --decoder-film      the latent also scales and shifts the decoder's time queries (not in the\n"
-    "                      release; helps periodic motion such as waves keep their phase)\n"
+    "                      release; a cycle's phase can follow the latent: see the model card)\n"
     "  --batch B           batch size (default 32)      --lr X   learning rate (default 1e-4)\n"
     "  --word-dropout P    drop each word of a training sentence with probability P, keeping at least\n"
     "                      one (default 0, as the paper; the default model used 0.1 in its last phase)\n"

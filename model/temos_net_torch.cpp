@@ -489,29 +489,27 @@ torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T)
 torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int64_t T) {
     const int64_t B = z.size(0), D = arch.latent_dim;
     TORCH_CHECK(T >= 1 && T <= arch.max_positions, "frames must be in 1..", arch.max_positions);
-    if (query_film) {  // the queries differ per sample: no block is shared
-        auto x = time_queries(z, T);
-        for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z);
-        return linear_any(x, final_layer);
-    }
-    auto pe = time_queries(z, T);  // [1, T, D]: the encoding alone
     auto& first = seqTransDecoder->layer(0);
-    // Layer 0's self-attention block depends on the positional encoding only.
-    torch::Tensor shared;
-    if (auto kept = first_block_.find(T); kept != first_block_.end()) {
-        shared = kept->second;
-    } else {
-        shared = first.norm1(pe + first.self_attn->forward(pe));
-        if (keep_first_block_) {
-            int64_t kept_rows = 0;  // the keys are the lengths
-            for (const auto& entry : first_block_) kept_rows += entry.first;
-            if (kept_rows + T > kFirstBlockRows) first_block_.clear();  // a window's slider visits many lengths
-            first_block_.emplace(T, shared);
-        }
-    }
-    auto x = first.after_self_attention(shared.expand({B, T, D}), z);
+    // Modulated queries differ per sample; the release's are shared, and so is layer 0's
+    // self-attention block.
+    auto x = query_film ? first.forward(time_queries(z, T), z)
+                        : first.after_self_attention(shared_first_block(T).expand({B, T, D}), z);
     for (size_t i = 1; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z);
     return linear_any(x, final_layer);
+}
+
+torch::Tensor MotionDecoderImpl::shared_first_block(int64_t T) {
+    if (auto kept = first_block_.find(T); kept != first_block_.end()) return kept->second;
+    auto& first = seqTransDecoder->layer(0);
+    auto pe = time_queries({}, T);  // [1, T, D]: the encoding alone
+    auto shared = first.norm1(pe + first.self_attn->forward(pe));
+    if (keep_first_block_) {
+        int64_t kept_rows = 0;  // the keys are the lengths
+        for (const auto& entry : first_block_) kept_rows += entry.first;
+        if (kept_rows + T > kFirstBlockRows) first_block_.clear();  // a window's slider visits many lengths
+        first_block_.emplace(T, shared);
+    }
+    return shared;
 }
 
 void MotionDecoderImpl::keep_first_block_per_length() {

@@ -243,6 +243,9 @@ public:
 private:
     // [1 or B, T, D]: the sinusoidal encoding, modulated by z with arch.decoder_query_film.
     torch::Tensor time_queries(const torch::Tensor& z, int64_t frames);
+    // [1, T, D]: norm1(PE + self_attn(PE)) of layer 0 for the release's queries, kept per length
+    // once keep_first_block_per_length() was called.
+    torch::Tensor shared_first_block(int64_t frames);
 
     static constexpr int64_t kFirstBlockRows = 4096;  // kept frames in all; 4 MB at latent 256
     bool keep_first_block_ = false;

@@ -240,7 +240,8 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
     for (int i : d.train_clips)
         clips.push_back(d.ds.clips[i].name + ":" + std::to_string(d.ds.clips[i].features.frames));
     return {{"--layers", o.arch.layers}, {"--latent", o.arch.latent}, {"--ff", o.arch.ff}, {"--heads", o.arch.heads},
-            {"--decoder-film", o.arch.query_film}, {"--dropout", o.dropout}, {"--batch", o.batch}, {"--lr", o.lr}, {"--seed", o.seed},
+            {"--decoder-film", o.arch.query_film}, {"--dropout", o.dropout}, {"--batch", o.batch}, {"--lr", o.lr},
+            {"--seed", o.seed},
             {"--epochs", o.epochs}, {"--text-weight", o.text_rec_weight}, {"--kl-weight", o.kl_weight},
             {"--word-dropout", o.word_dropout}, {"--min-clips-per-content", o.min_clips_per_content},
             {"--warmup-steps", o.warmup_steps}, {"--lr-decay-epochs", o.lr_decay_epochs}, {"--lr-min", o.lr_min},

@@ -48,6 +48,8 @@ const char* kTrainUsage =
     "  --lr-min X          the learning rate at the end of the cosine (default 0)\n"
     "  --velocity-weight W weight of a loss on frame-to-frame feature differences (default 0, as the\n"
     "                      paper; it keeps limbs moving)\n"
+    "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
+    "                      loss (default 1, as the paper)\n"
     "  --init BUNDLE       start from the weights of BUNDLE (same architecture) instead of random ones\n"
     "  --only-clips A,B,.. train and validate on these clips only (names as in the data, any split)\n"
     "  --snapshot-every K  keep the weights of every K-th epoch in BUNDLE/checkpoint/snapshots/\n"
@@ -338,6 +340,8 @@ int run_train(const std::vector<std::string>& args) {
             o.lr_min = r.real(a, 0.0, 1.0);
         } else if (a == "--velocity-weight") {
             o.velocity_weight = r.real(a, 0.0, 1000.0);
+        } else if (a == "--limb-weight") {
+            o.limb_weight = r.real(a, 0.001, 1000.0);
         } else if (a == "--init") {
             o.init_from = r.value(a);
         } else if (a == "--only-clips") {

@@ -12,19 +12,17 @@
 namespace tv {
 namespace {
 
-constexpr int kLimbEnds[] = {kLW, kRW, kLA, kRA};
-
 double limb_speed(const Motion& m) {
     const int T = m.frames();
     if (T < 2) return 0.0;
     double sum = 0.0;
     for (int t = 0; t + 1 < T; ++t)
-        for (int j : kLimbEnds) {
+        for (int j : kLimbEndJoints) {
             const glm::dvec3 a = glm::dvec3(m.at(t, j)) - glm::dvec3(m.at(t, kRoot));
             const glm::dvec3 b = glm::dvec3(m.at(t + 1, j)) - glm::dvec3(m.at(t + 1, kRoot));
             sum += glm::length(b - a);
         }
-    return sum / ((T - 1) * 4.0) * m.fps;
+    return sum / ((T - 1) * static_cast<double>(kLimbEndJoints.size())) * m.fps;
 }
 
 double flexion_deg(const glm::dvec3& hip, const glm::dvec3& knee, const glm::dvec3& ankle) {

@@ -13,9 +13,14 @@
 //                  of the foot joints, as the feature transform measures it).
 #pragma once
 
+#include <array>
+
 #include "motion/motion.h"
 
 namespace tv {
+
+// The joints whose speed is the limb speed: the wrists and the ankles.
+constexpr std::array<int, 4> kLimbEndJoints = {kLW, kRW, kLA, kRA};
 
 struct BodyStats {
     double limb_speed = 0;       // units / s

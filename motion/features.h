@@ -32,6 +32,10 @@ constexpr int kFeatDTheta = 61;
 constexpr int kFeatVelX = 62;
 constexpr int kFeatVelZ = 63;
 
+// The first of the three local coordinates (x', y, z') of joint `joint` (1..20; the root has
+// none: its height and ground velocity are dims 0 and 61..63).
+constexpr int local_feature_dim(int joint) { return kFeatLocalJoints + 3 * (joint - 1); }
+
 enum class HeadingMode {
     kOfficialKneesElbows,  // the release's quirk: (RK-LK)+(RE-LE); faithful default
     kHipsShoulders,        // the intended (RH-LH)+(RS-LS)

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "motion/body_stats.h"
 
@@ -28,6 +29,23 @@ torch::Tensor kl_standard(const torch::Tensor& mu, const torch::Tensor& logvar) 
 
 torch::Tensor smooth_l1_sum(const torch::Tensor& a, const torch::Tensor& b) {
     return F::smooth_l1_loss(a, b, F::SmoothL1LossFuncOptions().reduction(torch::kSum));
+}
+
+// The weight [64] of each feature dim in the reconstruction loss under --limb-weight; undefined
+// for the paper's plain sum (weight 1 everywhere), which then stays the same arithmetic.
+torch::Tensor reconstruction_dim_weights(double limb_weight) {
+    if (limb_weight == 1.0) return {};
+    std::vector<float> w(kNumFeatures, 1.0f);
+    for (int joint : kLimbEndJoints)
+        for (int k = 0; k < 3; ++k) w[local_feature_dim(joint) + k] = static_cast<float>(limb_weight);
+    return torch::tensor(w);
+}
+
+// SmoothL1 between decoded and real features [N, T, 64], summed, each dim's terms times its weight.
+torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& target,
+                                 const torch::Tensor& dim_weights) {
+    if (!dim_weights.defined()) return smooth_l1_sum(out, target);
+    return (F::smooth_l1_loss(out, target, F::SmoothL1LossFuncOptions().reduction(torch::kNone)) * dim_weights).sum();
 }
 
 // SmoothL1 between the frame-to-frame differences of decoded and real features, summed over the
@@ -93,8 +111,9 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     Losses l;
     l.decoded_text = out_t;
     l.motion_mu = dm.mu;
-    l.rec_text = smooth_l1_sum(out_t, batch.features) / feature_elements;
-    l.rec_motion = smooth_l1_sum(out_m, batch.features) / feature_elements;
+    const auto dim_weights = reconstruction_dim_weights(o.limb_weight);
+    l.rec_text = reconstruction_sum(out_t, batch.features, dim_weights) / feature_elements;
+    l.rec_motion = reconstruction_sum(out_m, batch.features, dim_weights) / feature_elements;
     l.kl = (kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar).sum() + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar).sum() +
             kl_standard(dt.mu, dt.logvar).sum() + kl_standard(dm.mu, dm.logvar).sum()) /
            latent_elements;

@@ -112,6 +112,7 @@ void check_options(const TrainOptions& o) {
     if (!(o.lr_min >= 0 && o.lr_min <= o.lr)) throw InputError("--lr-min: expected 0 <= lr-min <= --lr");
     if (!(o.velocity_weight >= 0 && std::isfinite(o.velocity_weight)))
         throw InputError("--velocity-weight: expected >= 0");
+    if (!(o.limb_weight > 0 && std::isfinite(o.limb_weight))) throw InputError("--limb-weight: expected > 0");
     if (!(o.mirror_probability >= 0 && o.mirror_probability <= 1)) throw InputError("--mirror: expected 0..1");
     if (o.crop_frames != 0 && o.crop_frames < 10) throw InputError("--crop: expected 0 or at least 10 frames");
     if (o.snapshot_every < 0) throw InputError("--snapshot-every: expected >= 0");
@@ -245,7 +246,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--epochs", o.epochs}, {"--text-weight", o.text_rec_weight}, {"--kl-weight", o.kl_weight},
             {"--word-dropout", o.word_dropout}, {"--min-clips-per-content", o.min_clips_per_content},
             {"--warmup-steps", o.warmup_steps}, {"--lr-decay-epochs", o.lr_decay_epochs}, {"--lr-min", o.lr_min},
-            {"--velocity-weight", o.velocity_weight}, {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},
+            {"--velocity-weight", o.velocity_weight}, {"--limb-weight", o.limb_weight}, {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},
             {"--phase-align", o.phase_align}, {"--resume", o.resume}, {"--init", !o.init_from.empty()},
             {"--quick", o.quick},
             {"--data", std::to_string(clips.size()) + " train clips, " + fingerprint(clips)},
@@ -488,6 +489,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
           << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay
           << ", batch " << global_batch << (world > 1 ? " (" + world_label(world) + ")" : std::string()) << ", "
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");
+        if (o.limb_weight != 1.0) s << "; wrists' and ankles' reconstruction weighted x" << o.limb_weight;
         log(s.str());
     }
 

@@ -10,8 +10,9 @@
 // mean over batch and latent dims, as torch.distributions.kl_divergence(...).mean()) + 1e-5 *
 // SmoothL1(z_text, z_motion). AdamW lr 1e-4, betas (0.9, 0.999), weight decay 0.01, no schedule,
 // batch 32, dropout 0.1. Options outside the paper (each off by default unless said): text-path
-// weight, learning-rate warm-up and cosine decay, a velocity loss, random crops of long clips, word
-// dropout, repeats of rare contents, the mirroring probability (0.5 by default), starting weights.
+// weight, learning-rate warm-up and cosine decay, a velocity loss, a limb weight of the
+// reconstruction, random crops of long clips, word dropout, repeats of rare contents, the
+// mirroring probability (0.5 by default), starting weights.
 // Data: every epoch visits each TRAIN clip once, mirrored with probability --mirror (joint sides swapped,
 // content label mirrored, so the sentence's "left"/"right" follow), with one random training
 // phrasing of its (content, style) (train/sentences.h). Batches are drawn from length buckets (the
@@ -86,6 +87,11 @@ struct TrainOptions {
     // split's std of its differences. Without it a decoder that holds one pose while the root
     // travels loses little: limb motion is a small part of the position loss.
     double velocity_weight = 0.0;
+    // Not in the paper: the reconstruction loss of the wrists' and ankles' local coordinates (12 of
+    // the 64 feature dims, both paths) counts this many times (1 = the paper's plain mean). A hand
+    // that should wave but stays still costs a few dims of one arm, so the plain mean lets a
+    // decoder trade it for the rest of the body.
+    double limb_weight = 1.0;
     // Start from the weights of this bundle (same architecture) instead of random ones; the
     // optimiser state starts fresh. "" = random initialisation.
     std::string init_from;

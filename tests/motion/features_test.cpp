@@ -203,6 +203,25 @@ TEST(Features, InverseIgnoresTheFirstFrameDThetaAndVelocity) {
     EXPECT_LT(max_error(features_to_motion(f), a), 1e-6);
 }
 
+// The limb-weighted training loss (train --limb-weight) finds a joint's coordinates through
+// local_feature_dim: changing those three dims moves that joint alone, by the change.
+TEST(Features, LocalFeatureDimsOfAJointMoveThatJointOnly) {
+    const Features f = motion_to_features(test::wandering_motion(12, 3));
+    const Motion a = features_to_motion(f);
+    for (int joint = 1; joint < kNumJoints; ++joint)
+        for (int k = 0; k < 3; ++k) {
+            Features g = f;
+            g.at(5, local_feature_dim(joint) + k) += 10.0f;
+            const Motion b = features_to_motion(g);
+            for (int t = 0; t < a.frames(); ++t)
+                for (int j = 0; j < kNumJoints; ++j) {
+                    const double moved = glm::length(glm::dvec3(b.at(t, j)) - glm::dvec3(a.at(t, j)));
+                    EXPECT_NEAR(moved, t == 5 && j == joint ? 10.0 : 0.0, 1e-3)
+                        << "joint " << joint << " dim " << k << " frame " << t << " joint " << j;
+                }
+        }
+}
+
 TEST(Features, NormaliseRoundTrip) {
     std::mt19937 rng(11);
     std::normal_distribution<float> n(0.0f, 1.0f);

@@ -81,6 +81,7 @@ const char* kEvalUsage =
     "  --split S           train, val or test (default test)\n"
     "  --samples N         samples per text for average/best/worst and diversity (default 10)\n"
     "  --seed S            (default 0)      --threads N  (default 2)\n"
+    "  --fact F            sample z = mu + F * sigma * eps (default 1, the paper's; 0: the mean)\n"
     "  --cache FILE        dataset cache    --limit N  evaluate at most N clips (quick checks)\n"
     "  --recognisers K     action recognisers averaged for the accuracy (default 5, seeds 7..)\n"
     "  --markdown FILE     also write the table as Markdown\n";
@@ -430,6 +431,8 @@ int run_eval(const std::vector<std::string>& args) {
             o.samples = static_cast<int>(r.integer(a, 1, 100));
         } else if (a == "--seed") {
             o.seed = r.integer(a, 0, (1LL << 62));
+        } else if (a == "--fact") {
+            o.fact = r.real(a, 0.0, 10.0);
         } else if (a == "--threads") {
             o.threads = static_cast<int>(r.integer(a, 1, 256));
         } else if (a == "--cache") {

@@ -289,6 +289,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         if (log_fn) log_fn(s);
     };
     if (o.samples < 1 || o.samples > 100) throw InputError("--samples: expected 1..100");
+    if (!(o.fact >= 0 && o.fact <= 10)) throw InputError("--fact: expected 0..10");
     if (!o.markdown.empty()) check_output_path(o.markdown);
     const auto t0 = std::chrono::steady_clock::now();
     // The model first: a broken bundle must fail before minutes of importing and a cache written.
@@ -335,6 +336,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         g.frames = T;
         g.seed = o.seed;
         g.samples = N;
+        g.fact = o.fact;
         samples.push_back(model->generate(sentence, g).motions);
         gen1.push_back(samples.back()[0]);
         held_samples.push_back(model->generate(held_sentence, g).motions);
@@ -515,7 +517,8 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
 
     std::ostringstream header;
     header << "temos-viz eval: " << split_name(o.split) << " split, " << clips.size() << " clips (" << frames
-           << " frames at 12.5 fps), " << N << " samples per text, seed " << o.seed << "\nmodel: " << model->summary();
+           << " frames at 12.5 fps), " << N << " samples per text, seed " << o.seed
+           << (o.fact != 1.0 ? ", sigma scaled by " + fmt(o.fact, 2) : "") << "\nmodel: " << model->summary();
     std::ostringstream checks;
     const EvalRow& g = r.rows[1];
     const EvalRow& st = r.rows[r.rows.size() - 2];

@@ -49,6 +49,7 @@ struct EvalOptions {
     Split split = Split::kTest;
     int samples = 10;
     long long seed = 0;
+    double fact = 1.0;       // z = mu + fact * sigma * eps (1: the paper's random draws)
     int threads = 2;
     int limit = 0;           // 0: every clip of the split
     int recognisers = 5;     // action recognisers averaged for the accuracy column

@@ -75,13 +75,12 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_EQ(test::run_command(film_cmd + " --resume --out " + out, &log), 2) << log;
     EXPECT_NE(log.find("decoder film false) differs from the options"), std::string::npos) << log;
 
-    // The evaluation runs on it and prints the table.
-    ASSERT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " eval --model " + out + " --data " + folder +
-                                    " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 1 --recognisers 2",
-                                &log),
-              0)
-        << log;
+    // The evaluation runs on it (here with the samples drawn at half the spread) and prints the table.
+    const std::string eval_cmd = std::string(TEMOS_VIZ_BINARY) + " eval --model " + out + " --data " + folder +
+                                 " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 1 --recognisers 2";
+    ASSERT_EQ(test::run_command(eval_cmd + " --fact 0.5", &log), 0) << log;
     EXPECT_NE(log.find("baseline: static mean pose"), std::string::npos) << log;
+    EXPECT_NE(log.find("seed 0, sigma scaled by 0.50"), std::string::npos) << log;
     EXPECT_NE(log.find("held-out phrasings"), std::string::npos) << log;
     EXPECT_NE(log.find("mean of 2 1-D conv recognisers (seeds 7..8)"), std::string::npos) << log;
     EXPECT_NE(log.find("action accuracy per content label"), std::string::npos) << log;

@@ -135,7 +135,7 @@ std::vector<double> motion_to_features_f64(const Motion& motion, HeadingMode mod
         for (int j = 1; j < kNumJoints; ++j) {
             const glm::dvec3 p(motion.at(t, j));
             const double x = p.x - root.x, z = p.z - root.z;
-            double* o = f + kFeatLocalJoints + 3 * (j - 1);
+            double* o = f + local_feature_dim(j);
             o[0] = x * c - z * s;
             o[1] = p.y - floor;
             o[2] = x * s + z * c;
@@ -169,7 +169,7 @@ std::vector<glm::dvec3> features_to_joints_f64(const double* values, int frames)
         glm::dvec3* o = &out[static_cast<size_t>(t) * kNumJoints];
         o[kRoot] = glm::dvec3(tx, f[kFeatRootHeight], tz);
         for (int j = 1; j < kNumJoints; ++j) {
-            const double* p = f + kFeatLocalJoints + 3 * (j - 1);
+            const double* p = f + local_feature_dim(j);
             o[j] = glm::dvec3(p[0] * c + p[2] * s + tx, p[1], -p[0] * s + p[2] * c + tz);
         }
     }

@@ -45,7 +45,7 @@ Decomposed decompose(const Motion& m, HeadingMode mode) {
         d.root[t] = r;
         d.traj[t] = glm::dvec2(r.x, r.z);
         for (int j = 0; j < kLocal; ++j) {
-            const double* p = &f[static_cast<size_t>(t) * kNumFeatures + kFeatLocalJoints + 3 * j];
+            const double* p = &f[static_cast<size_t>(t) * kNumFeatures + local_feature_dim(j + 1)];
             d.local[static_cast<size_t>(t) * kLocal + j] = glm::dvec3(p[0], p[1], p[2]) * s;
         }
         for (int j = 0; j < kNumJoints; ++j)

@@ -448,7 +448,7 @@ MotionDataset load_or_build_dataset(const std::string& data, const std::string& 
 }
 
 std::vector<int> cycle_start_frames(const Features& f, const std::string& content) {
-    const auto coordinate = [](int joint, int axis) { return kFeatLocalJoints + 3 * (joint - 1) + axis; };
+    const auto coordinate = [](int joint, int axis) { return local_feature_dim(joint) + axis; };
     std::vector<double> signal(static_cast<size_t>(f.frames));
     double min_range = 0;
     if (content.rfind("walk", 0) == 0 || content == "run" || content == "dash") {

@@ -31,22 +31,6 @@ torch::Tensor smooth_l1_sum(const torch::Tensor& a, const torch::Tensor& b) {
     return F::smooth_l1_loss(a, b, F::SmoothL1LossFuncOptions().reduction(torch::kSum));
 }
 
-// The weight [64] of each feature dim in the reconstruction loss under --limb-weight; undefined
-// for the paper's plain sum (weight 1 everywhere), which then stays the same arithmetic.
-torch::Tensor reconstruction_dim_weights(double limb_weight) {
-    if (limb_weight == 1.0) return {};
-    std::vector<float> w(kNumFeatures, 1.0f);
-    for (int joint : kLimbEndJoints)
-        for (int k = 0; k < 3; ++k) w[local_feature_dim(joint) + k] = static_cast<float>(limb_weight);
-    return torch::tensor(w);
-}
-
-// SmoothL1 between decoded and real features [N, T, 64], summed, each dim's terms times its weight.
-torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& target,
-                                 const torch::Tensor& dim_weights) {
-    if (!dim_weights.defined()) return smooth_l1_sum(out, target);
-    return (F::smooth_l1_loss(out, target, F::SmoothL1LossFuncOptions().reduction(torch::kNone)) * dim_weights).sum();
-}
 
 // SmoothL1 between the frame-to-frame differences of decoded and real features, summed over the
 // frame pairs where both frames are real (mean over the 64 dimensions); `inv_std` [64] scales each
@@ -71,6 +55,20 @@ Motion decoded_motion(const torch::Tensor& normalised, int frames, const Feature
 }
 
 }  // namespace
+
+torch::Tensor reconstruction_dim_weights(double limb_weight) {
+    if (limb_weight == 1.0) return {};
+    std::vector<float> w(kNumFeatures, 1.0f);
+    for (int joint : kLimbEndJoints)
+        for (int k = 0; k < 3; ++k) w[local_feature_dim(joint) + k] = static_cast<float>(limb_weight);
+    return torch::tensor(w);
+}
+
+torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& target,
+                                 const torch::Tensor& dim_weights) {
+    if (!dim_weights.defined()) return smooth_l1_sum(out, target);
+    return (F::smooth_l1_loss(out, target, F::SmoothL1LossFuncOptions().reduction(torch::kNone)) * dim_weights).sum();
+}
 
 torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<int>& clips) {
     std::array<double, kNumFeatures> sum{}, sum2{};

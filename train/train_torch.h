@@ -91,6 +91,15 @@ std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::str
 // and mirrors), as the reciprocal that velocity_loss multiplies by.
 torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<int>& clips);
 
+// The weight [64] of each feature dim in the reconstruction loss under --limb-weight (the wrists'
+// and ankles' local coordinates count `limb_weight` times); undefined for 1, the paper's plain sum.
+torch::Tensor reconstruction_dim_weights(double limb_weight);
+
+// SmoothL1 between decoded and real features [N, T, 64], summed, each dim's terms times its
+// weight (`dim_weights` undefined: all 1, the same arithmetic as the unweighted sum).
+torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& target,
+                                 const torch::Tensor& dim_weights);
+
 struct Losses {
     torch::Tensor total, rec_text, rec_motion, kl, latent, velocity;
     // What validation_limb_speeds reuses: the text path's decoded features and the motion

@@ -75,12 +75,17 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_EQ(test::run_command(film_cmd + " --resume --out " + out, &log), 2) << log;
     EXPECT_NE(log.find("decoder film false) differs from the options"), std::string::npos) << log;
 
-    // The evaluation runs on it (here with the samples drawn at half the spread) and prints the table.
+    // The evaluation runs on it and prints the table; with --fact 0 every sample is the mean, so the
+    // samples of a text do not differ.
     const std::string eval_cmd = std::string(TEMOS_VIZ_BINARY) + " eval --model " + out + " --data " + folder +
                                  " --cache " + dir + "/cache.bin --samples 2 --limit 6 --threads 1 --recognisers 2";
-    ASSERT_EQ(test::run_command(eval_cmd + " --fact 0.5", &log), 0) << log;
+    ASSERT_EQ(test::run_command(eval_cmd + " --fact 0", &log), 0) << log;
     EXPECT_NE(log.find("baseline: static mean pose"), std::string::npos) << log;
-    EXPECT_NE(log.find("seed 0, sigma scaled by 0.50"), std::string::npos) << log;
+    EXPECT_NE(log.find("seed 0, sigma scaled by 0.00"), std::string::npos) << log;
+    const size_t row = log.find("TEMOS, test sentences, 1 sample");
+    ASSERT_NE(row, std::string::npos) << log;
+    const std::string line = log.substr(row, log.find('\n', row) - row);
+    EXPECT_EQ(line.substr(line.size() - 6), " 0.000") << line;  // the diversity column
     EXPECT_NE(log.find("held-out phrasings"), std::string::npos) << log;
     EXPECT_NE(log.find("mean of 2 1-D conv recognisers (seeds 7..8)"), std::string::npos) << log;
     EXPECT_NE(log.find("action accuracy per content label"), std::string::npos) << log;

@@ -31,7 +31,6 @@ torch::Tensor smooth_l1_sum(const torch::Tensor& a, const torch::Tensor& b) {
     return F::smooth_l1_loss(a, b, F::SmoothL1LossFuncOptions().reduction(torch::kSum));
 }
 
-
 // SmoothL1 between the frame-to-frame differences of decoded and real features, summed over the
 // frame pairs where both frames are real (mean over the 64 dimensions); `inv_std` [64] scales each
 // dimension's differences to unit std.

@@ -50,6 +50,8 @@ const char* kTrainUsage =
     "                      paper; it keeps limbs moving)\n"
     "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
     "                      loss (default 1, as the paper)\n"
+    "  --text-samples K    train the text path on the best of K latent samples per clip (default 1,\n"
+    "                      as the paper; more keeps text samples from averaging a sentence's clips)\n"
     "  --init BUNDLE       start from the weights of BUNDLE (same architecture) instead of random ones\n"
     "  --only-clips A,B,.. train and validate on these clips only (names as in the data, any split)\n"
     "  --snapshot-every K  keep the weights of every K-th epoch in BUNDLE/checkpoint/snapshots/\n"
@@ -343,6 +345,8 @@ int run_train(const std::vector<std::string>& args) {
             o.velocity_weight = r.real(a, 0.0, 1000.0);
         } else if (a == "--limb-weight") {
             o.limb_weight = r.real(a, 0.001, 1000.0);
+        } else if (a == "--text-samples") {
+            o.text_samples = static_cast<int>(r.integer(a, 1, 64));
         } else if (a == "--init") {
             o.init_from = r.value(a);
         } else if (a == "--only-clips") {

@@ -57,7 +57,7 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
 }
 
 Shard make_shard(const std::vector<Sample>& global, int rank, int world, const FeatureStats& stats,
-                 const torch::Tensor& table, int latent, uint64_t noise_seed) {
+                 const torch::Tensor& table, int latent, uint64_t noise_seed, int text_samples) {
     Shard shard;
     std::vector<Sample> mine;
     int longest = 0;
@@ -78,6 +78,8 @@ Shard make_shard(const std::vector<Sample>& global, int rank, int world, const F
     const auto rows = torch::tensor(std::vector<int64_t>(shard.rows.begin(), shard.rows.end()));
     shard.noise_text = torch::randn({n, latent}, generator).index_select(0, rows);
     shard.noise_motion = torch::randn({n, latent}, generator).index_select(0, rows);
+    if (text_samples > 1)
+        shard.more_noise_text = torch::randn({n, text_samples - 1, latent}, generator).index_select(0, rows);
     return shard;
 }
 

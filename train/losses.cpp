@@ -53,6 +53,27 @@ Motion decoded_motion(const torch::Tensor& normalised, int frames, const Feature
     return features_to_motion(f);
 }
 
+// Best-of-K text sampling (--text-samples): of the shard's K text noises per clip, the one whose
+// decoding reconstructs the clip best, [rows, latent]. Chosen without gradient and with the decoder
+// in evaluation mode (no dropout), so the choice depends on the noise alone.
+torch::Tensor best_text_noise(net::TemosNetImpl& model, const Shard& shard, const torch::Tensor& mu,
+                              const torch::Tensor& logvar, const torch::Tensor& dim_weights) {
+    torch::NoGradGuard no_grad;
+    const auto noises = torch::cat({shard.noise_text.unsqueeze(1), shard.more_noise_text}, 1);  // [R, K, L]
+    const int64_t rows = noises.size(0), k = noises.size(1);
+    const auto z = (mu.unsqueeze(1) + torch::exp(logvar / 2).unsqueeze(1) * noises).reshape({rows * k, -1});
+    const auto& b = shard.batch;
+    const bool was_training = model.motiondecoder->is_training();
+    model.motiondecoder->eval();
+    const auto out = model.motiondecoder->forward(z, b.valid.repeat_interleave(k, 0));
+    model.motiondecoder->train(was_training);
+    auto err = F::smooth_l1_loss(out, b.features.repeat_interleave(k, 0),
+                                 F::SmoothL1LossFuncOptions().reduction(torch::kNone));
+    if (dim_weights.defined()) err = err * dim_weights;
+    const auto best = err.sum({1, 2}).reshape({rows, k}).argmin(1);  // [R]
+    return noises.index({torch::arange(rows), best});
+}
+
 }  // namespace
 
 torch::Tensor reconstruction_dim_weights(double limb_weight) {
@@ -92,9 +113,13 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
                       const torch::Tensor& velocity_inv_std) {
     const Batch& batch = shard.batch;
     const BatchNorms& n = shard.norms;
+    const auto dim_weights = reconstruction_dim_weights(o.limb_weight);
     const auto dt = model.textencoder->head(batch.words, batch.words_valid);
     const auto dm = model.motionencoder->forward(batch.features, batch.valid);
-    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * shard.noise_text;
+    const auto noise_text = shard.more_noise_text.defined()
+                                ? best_text_noise(model, shard, dt.mu.detach(), dt.logvar.detach(), dim_weights)
+                                : shard.noise_text;
+    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * noise_text;
     const auto zm = dm.mu + torch::exp(dm.logvar / 2) * shard.noise_motion;
     const auto out_t = model.motiondecoder->forward(zt, batch.valid);
     const auto out_m = model.motiondecoder->forward(zm, batch.valid);
@@ -108,7 +133,6 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     Losses l;
     l.decoded_text = out_t;
     l.motion_mu = dm.mu;
-    const auto dim_weights = reconstruction_dim_weights(o.limb_weight);
     l.rec_text = reconstruction_sum(out_t, batch.features, dim_weights) / feature_elements;
     l.rec_motion = reconstruction_sum(out_m, batch.features, dim_weights) / feature_elements;
     l.kl = (kl_normal(dt.mu, dt.logvar, dm.mu, dm.logvar).sum() + kl_normal(dm.mu, dm.logvar, dt.mu, dt.logvar).sum() +

@@ -113,6 +113,7 @@ void check_options(const TrainOptions& o) {
     if (!(o.velocity_weight >= 0 && std::isfinite(o.velocity_weight)))
         throw InputError("--velocity-weight: expected >= 0");
     if (!(o.limb_weight > 0 && std::isfinite(o.limb_weight))) throw InputError("--limb-weight: expected > 0");
+    if (o.text_samples < 1 || o.text_samples > 64) throw InputError("--text-samples: expected 1..64");
     if (!(o.mirror_probability >= 0 && o.mirror_probability <= 1)) throw InputError("--mirror: expected 0..1");
     if (o.crop_frames != 0 && o.crop_frames < 10) throw InputError("--crop: expected 0 or at least 10 frames");
     if (o.snapshot_every < 0) throw InputError("--snapshot-every: expected >= 0");
@@ -247,6 +248,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--word-dropout", o.word_dropout}, {"--min-clips-per-content", o.min_clips_per_content},
             {"--warmup-steps", o.warmup_steps}, {"--lr-decay-epochs", o.lr_decay_epochs}, {"--lr-min", o.lr_min},
             {"--velocity-weight", o.velocity_weight}, {"--limb-weight", o.limb_weight},
+            {"--text-samples", o.text_samples},
             {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},
             {"--phase-align", o.phase_align}, {"--resume", o.resume}, {"--init", !o.init_from.empty()},
             {"--quick", o.quick},
@@ -491,6 +493,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
           << ", batch " << global_batch << (world > 1 ? " (" + world_label(world) + ")" : std::string()) << ", "
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");
         if (o.limb_weight != 1.0) s << "; wrists' and ankles' reconstruction weighted x" << o.limb_weight;
+        if (o.text_samples > 1) s << "; text path trained on the best of " << o.text_samples << " samples";
         log(s.str());
     }
 
@@ -539,7 +542,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
         for (const auto& clips : batches) {
             const std::vector<Sample> samples = global_batch_samples(clips, d, o, rng);
             const Shard shard = make_shard(samples, comm.rank(), world, d.ds.stats, d.table_tensor, o.arch.latent,
-                                           step_noise_seed(o.seed, steps));
+                                           step_noise_seed(o.seed, steps), o.text_samples);
             set_learning_rate(optimizer, learning_rate_at(o, steps, batches_per_epoch));
             optimizer.zero_grad();
             LossSums step;

@@ -92,6 +92,12 @@ struct TrainOptions {
     // that should wave but stays still costs a few dims of one arm, so the plain mean lets a
     // decoder trade it for the rest of the body.
     double limb_weight = 1.0;
+    // Not in the paper: the text path draws this many latent samples per clip and is trained on the
+    // one that decodes closest to the clip (best of K; 1 = the paper's one sample). The clips of a
+    // sentence differ (a walk fast or slow, turning early or late); trained on one sample against
+    // whichever clip was drawn, the decoder learns their average from every text sample, which is a
+    // body gliding through an average pose. Validation keeps one sample.
+    int text_samples = 1;
     // Start from the weights of this bundle (same architecture) instead of random ones; the
     // optimiser state starts fresh. "" = random initialisation.
     std::string init_from;

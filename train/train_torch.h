@@ -67,14 +67,17 @@ struct BatchNorms {
 // that the length-sorted batch splits into shards of similar lengths), padded to its own longest
 // clip; with the global batch's normalisers and this shard's rows of the global batch's latent
 // noise (drawn from `noise_seed` for all N rows, so a clip gets the same noise at any world size).
+// With text_samples K > 1 (--text-samples), K - 1 more text noises per clip are drawn after those,
+// so that K = 1 keeps the same stream.
 struct Shard {
     std::vector<int> rows;  // indices into the global batch
     Batch batch;            // undefined tensors when `rows` is empty
     BatchNorms norms;
     torch::Tensor noise_text, noise_motion;  // [rows, latent]
+    torch::Tensor more_noise_text;           // [rows, K - 1, latent]; undefined for K = 1
 };
 Shard make_shard(const std::vector<Sample>& global, int rank, int world, const FeatureStats& stats,
-                 const torch::Tensor& table, int latent, uint64_t noise_seed);
+                 const torch::Tensor& table, int latent, uint64_t noise_seed, int text_samples = 1);
 
 // The epoch's batches: shuffled clips, pools of 8 batches sorted by length, batch order shuffled.
 std::vector<std::vector<int>> epoch_batches(const std::vector<int>& clips, const MotionDataset& ds, int batch,
@@ -108,7 +111,9 @@ struct Losses {
 };
 
 // The losses of a shard of a global batch, each its share of the global batch's mean (the ranks'
-// shares add up to it; with one rank, the mean itself). Latent samples use the shard's noise.
+// shares add up to it; with one rank, the mean itself). Latent samples use the shard's noise; when
+// the shard has more text noises, the text path uses, per clip, the one whose decoding (without
+// dropout or gradient) reconstructs the clip best.
 Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainOptions& o,
                       const torch::Tensor& velocity_inv_std);
 

@@ -1,13 +1,17 @@
 // The limb-weighted reconstruction loss (train --limb-weight): weight 1 is the paper's plain
 // SmoothL1 sum, and an error in a wrist or ankle coordinate counts W times while any other dim
-// counts once.
+// counts once. Best-of-K text sampling (train --text-samples): the text path's loss is, clip by
+// clip, that of the best of its K noises.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
+#include <vector>
 
 #include <torch/torch.h>
 
 #include "motion/body_stats.h"
+#include "model/glove_backbone.h"
 #include "motion/features.h"
 #include "train/train_torch.h"
 
@@ -41,6 +45,65 @@ TEST(Losses, LimbWeightCountsTheWristsAndAnklesOnly) {
     }
     for (int dim : {kFeatRootHeight, kFeatDTheta, kFeatVelX, kFeatVelZ})
         EXPECT_NEAR(reconstruction_sum(with_error_at(dim), target, w).item<double>(), kLossOfHalf, 1e-9) << dim;
+}
+
+// The per-clip reconstruction error [B] of decoded features against the batch's.
+torch::Tensor per_clip_error(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& w) {
+    namespace F = torch::nn::functional;
+    return (F::smooth_l1_loss(out, target, F::SmoothL1LossFuncOptions().reduction(torch::kNone)) * w).sum({1, 2});
+}
+
+TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
+    net::register_glove_backbone();
+    torch::manual_seed(3);
+    TemosArch arch;
+    arch.latent_dim = 16;
+    arch.ff_size = 32;
+    arch.num_layers = 1;
+    arch.num_heads = 2;
+    arch.text_kind = "glove";
+    arch.text_width = kGloveDim;
+    net::TemosNet model(arch);
+    model->eval();  // no dropout, so that every decoding below is the same function
+
+    std::mt19937_64 rng(5);
+    std::normal_distribution<float> normal;
+    std::vector<Features> clips;
+    for (int frames : {12, 20, 16, 9}) {
+        clips.push_back(make_features(frames));
+        for (float& v : clips.back().values) v = normal(rng);
+    }
+    std::vector<Sample> samples;
+    for (size_t i = 0; i < clips.size(); ++i)
+        samples.push_back(Sample{&clips[i], {1, 2 + static_cast<int>(i)}, 0, clips[i].frames});
+    FeatureStats stats;
+    stats.std.fill(1.0f);
+    const auto table = torch::randn({8, kGloveDim});
+    TrainOptions o;
+    o.limb_weight = 4.0;
+    const auto w = reconstruction_dim_weights(o.limb_weight);
+    const int k = 3;
+
+    const Shard shard = make_shard(samples, 0, 1, stats, table, 16, 11, k);
+    ASSERT_EQ(shard.more_noise_text.sizes(), (std::vector<int64_t>{4, k - 1, 16}));
+    EXPECT_TRUE(make_shard(samples, 0, 1, stats, table, 16, 11).noise_text.equal(shard.noise_text));  // same stream
+    const Losses best = compute_losses(*model, shard, o, {});
+
+    // Each noise alone, as a one-sample shard.
+    std::vector<torch::Tensor> errors;
+    for (int i = 0; i < k; ++i) {
+        Shard one = shard;
+        one.noise_text = i == 0 ? shard.noise_text : shard.more_noise_text.select(1, i - 1).contiguous();
+        one.more_noise_text = torch::Tensor();
+        errors.push_back(per_clip_error(compute_losses(*model, one, o, {}).decoded_text, shard.batch.features, w));
+    }
+    const auto all = torch::stack(errors, 1);  // [B, K]
+    const auto best_errors = per_clip_error(best.decoded_text, shard.batch.features, w);
+    EXPECT_TRUE(torch::allclose(best_errors, std::get<0>(all.min(1)), 1e-5, 1e-6)) << all << best_errors;
+    // The example is one where the clips' best noises differ, and where best-of-K gains.
+    const auto chosen = std::get<1>(all.min(1));
+    EXPECT_FALSE((chosen == chosen[0]).all().item<bool>()) << all;
+    EXPECT_LT(best.rec_text.item<double>(), 0.99 * (errors[0].sum().item<double>() / (4.0 * 20 * kNumFeatures)));
 }
 
 }  // namespace

@@ -61,14 +61,16 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("resume: from epoch"), std::string::npos) << log;
 
     // --decoder-film on top of it: the new modulation starts at zero (the decoder test shows that
-    // this is the same function), trains (here with the wrists and ankles weighted in the loss),
-    // and the bundle says so. The other way round, and a resume with a different decoder, are
+    // this is the same function), trains (here with the wrists and ankles weighted in the loss and
+    // the text path on the best of 3 samples), and the bundle says so. The other way round, and a resume with a different decoder, are
     // refused.
     const std::string film = dir + "/film";
     const std::string film_cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --cache " + dir +
                                  "/cache.bin --glove " + glove + " --max-minutes 0.1 --threads 1 --decoder-film";
-    ASSERT_EQ(test::run_command(film_cmd + " --limb-weight 4 --init " + out + " --out " + film, &log), 0) << log;
+    ASSERT_EQ(test::run_command(film_cmd + " --limb-weight 4 --text-samples 3 --init " + out + " --out " + film, &log), 0)
+        << log;
     EXPECT_NE(log.find("wrists' and ankles' reconstruction weighted x4"), std::string::npos) << log;
+    EXPECT_NE(log.find("text path trained on the best of 3 samples"), std::string::npos) << log;
     EXPECT_EQ(Temos::load(film)->config().architecture.decoder_queries, "latent_film");
     EXPECT_EQ(test::run_command(cmd + " --init " + film + " --out " + dir + "/unfilm", &log), 2) << log;
     EXPECT_NE(log.find("has a latent-modulated decoder: add --decoder-film"), std::string::npos) << log;
@@ -97,6 +99,8 @@ TEST(TrainSmoke, BadFlagsExitWithTwo) {
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --epochs zero", &log), 2) << log;
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --limb-weight 0", &log), 2) << log;
     EXPECT_NE(log.find("--limb-weight"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --text-samples 0", &log), 2) << log;
+    EXPECT_NE(log.find("--text-samples"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " eval --data /nonexistent --model /tmp", &log), 2) << log;
 }
 

@@ -33,6 +33,8 @@ const char* kTrainUsage =
     "  --layers L --latent D --ff F --heads H   architecture (default 6 / 256 / 1024 / 4)\n"
     "  --decoder-film      the latent also scales and shifts the decoder's time queries (not in the\n"
     "                      release; a cycle's phase can follow the latent: see the model card)\n"
+    "  --decoder-tempo     with --decoder-film: the latent also sets the tempo at which the time\n"
+    "                      queries run (not in the release; a cycle's frequency can follow it)\n"
     "  --batch B           batch size (default 32)      --lr X   learning rate (default 1e-4)\n"
     "  --word-dropout P    drop each word of a training sentence with probability P, keeping at least\n"
     "                      one (default 0, as the paper; the default model used 0.1 in its last phase)\n"
@@ -317,6 +319,8 @@ int run_train(const std::vector<std::string>& args) {
             arch_given = true;
         } else if (a == "--decoder-film") {
             o.arch.query_film = true;
+        } else if (a == "--decoder-tempo") {
+            o.arch.query_tempo = true;
         } else if (a == "--batch") {
             o.batch = static_cast<int>(r.integer(a, 1, 4096));
         } else if (a == "--lr") {
@@ -397,6 +401,7 @@ int run_train(const std::vector<std::string>& args) {
     if (bench_scaling) {
         std::vector<std::string> arch_args = select_flags(args, {"--layers", "--latent", "--ff", "--heads"}, true);
         if (o.arch.query_film) arch_args.push_back("--decoder-film");
+        if (o.arch.query_tempo) arch_args.push_back("--decoder-tempo");
         return run_train_bench_scaling(o, arch_args);
     }
     if (!bench_one.empty()) return run_bench_one(o, bench_one);

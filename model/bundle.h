@@ -63,8 +63,9 @@ struct ArchitectureConfig {
     int nfeats = 64;            // motion feature width
     int max_frames = 5000;      // length of the positional-encoding buffers "pe"
     // What the decoder's time queries are: "positional" (the release: the sinusoidal encoding
-    // alone, z reaches the frames only as the one memory token) or "latent_film" (the encoding
-    // scaled and shifted per channel by a linear map of z, see model/temos_net.h). Optional in
+    // alone, z reaches the frames only as the one memory token), "latent_film" (the encoding
+    // scaled and shifted per channel by a linear map of z, see model/temos_net.h) or
+    // "latent_film_tempo" (that, with the encoding taken at a tempo set by z). Optional in
     // config.json; absent means "positional".
     std::string decoder_queries = "positional";
 };

@@ -84,7 +84,8 @@ TemosArch temos_arch_from_config(const BundleConfig& c) {
     t.dropout = a.dropout;
     t.nfeats = a.nfeats;
     t.max_positions = a.max_frames;
-    t.decoder_query_film = a.decoder_queries == "latent_film";
+    t.decoder_query_tempo = a.decoder_queries == "latent_film_tempo";
+    t.decoder_query_film = a.decoder_queries == "latent_film" || t.decoder_query_tempo;
     t.text_kind = text_encoder_kind_name(c.text_encoder.kind);
     if (c.text_encoder.kind == TextEncoderKind::kDistilBert) {
         const auto& d = c.text_encoder.distilbert;
@@ -122,6 +123,7 @@ std::vector<TensorSpec> temos_expected_tensors(const TemosArch& a, bool include_
     }
     add_linear(out, "motiondecoder.final_layer", a.nfeats, a.latent_dim);
     if (a.decoder_query_film) add_linear(out, "motiondecoder.query_film", 2 * a.latent_dim, a.latent_dim);
+    if (a.decoder_query_tempo) add_linear(out, "motiondecoder.query_tempo", 1, a.latent_dim);
     return out;
 }
 

@@ -35,6 +35,16 @@ struct TemosArch {
     // map already sees a z-dependent mix of the sinusoids, i.e. any phase and amplitude per
     // frequency. config.json "decoder_queries": "latent_film".
     bool decoder_query_film = false;
+    // Not in the release, on top of decoder_query_film: the encoding is taken at positions t * r(z),
+    // a tempo r = exp(ln 2 * tanh(motiondecoder.query_tempo(z))) in 0.5..2, that Linear
+    // latent_dim -> 1 initialised to zero (r = 1: the film decoder). Scaling and mixing fixed
+    // frequencies cannot make a cycle of another frequency hold its phase over a clip: neighbouring
+    // channels' frequencies differ by 10000^(2 / latent_dim) (13 % at 128), so a step (about 0.5 rad
+    // per frame at 12.5 fps) whose cadence falls between two of them drifts a quarter cycle out of
+    // phase in about 4 s, and the decoder learns the average of the cadences: limbs that barely move.
+    // With r(z) every channel's frequency follows the latent.
+    // config.json "decoder_queries": "latent_film_tempo".
+    bool decoder_query_tempo = false;
 
     // Text encoder kind: "distilbert" (the official frozen DistilBERT) or another registered kind
     // (e.g. "glove" from the training issue). text_width is the width of the backbone's per-token

@@ -18,17 +18,18 @@ torch::Tensor positional_encoding_table(int64_t rows, int64_t d) {
     std::lock_guard<std::mutex> lock(mutex);
     auto it = cache.find({rows, d});
     if (it != cache.end()) return it->second;
-    // The release: position * exp(arange(0, d, 2) * (-ln 10000 / d)); sin on even, cos on odd.
     torch::NoGradGuard no_grad;
-    auto position = torch::arange(rows, torch::kFloat32).unsqueeze(1);
-    auto div_term = torch::exp(torch::arange(0, d, 2, torch::kFloat32) * (-std::log(10000.0) / static_cast<double>(d)));
-    auto pe = torch::zeros({rows, d}, torch::kFloat32);
-    pe.index_put_({torch::indexing::Slice(), torch::indexing::Slice(0, torch::indexing::None, 2)},
-                  torch::sin(position * div_term));
-    pe.index_put_({torch::indexing::Slice(), torch::indexing::Slice(1, torch::indexing::None, 2)},
-                  torch::cos(position * div_term));
+    auto pe = sinusoidal_encoding(torch::arange(rows, torch::kFloat32), d);
     cache[{rows, d}] = pe;
     return pe;
+}
+
+torch::Tensor sinusoidal_encoding(const torch::Tensor& positions, int64_t d) {
+    // The release: position * exp(arange(0, d, 2) * (-ln 10000 / d)); sin on even, cos on odd.
+    const auto div_term =
+        torch::exp(torch::arange(0, d, 2, torch::kFloat32) * (-std::log(10000.0) / static_cast<double>(d)));
+    const auto angle = positions.unsqueeze(-1) * div_term;  // [..., T, d / 2]
+    return torch::stack({torch::sin(angle), torch::cos(angle)}, -1).flatten(-2);
 }
 
 void copy_bundle_tensor(const SafeTensors& weights, const std::string& name, torch::Tensor& target) {
@@ -465,6 +466,13 @@ MotionDecoderImpl::MotionDecoderImpl(const TemosArch& a) : arch(a) {
         query_film->weight.zero_();
         query_film->bias.zero_();
     }
+    if (a.decoder_query_tempo) {
+        TORCH_CHECK(a.decoder_query_film, "the decoder's tempo comes with its latent modulation");
+        query_tempo = register_module("query_tempo", make_linear(a.latent_dim, 1));
+        torch::NoGradGuard no_grad;  // zero: tempo 1, the film decoder
+        query_tempo->weight.zero_();
+        query_tempo->bias.zero_();
+    }
 }
 
 torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Tensor& valid) {
@@ -480,10 +488,15 @@ torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Te
 
 torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T) {
     const int64_t D = arch.latent_dim;
-    auto pe = positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);  // [1, T, D]
+    auto pe = query_tempo ? sinusoidal_encoding(torch::arange(T, torch::kFloat32) * tempo(z), D)  // [B, T, D]
+                          : positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);  // [1, T, D]
     if (!query_film) return pe;
     auto film = query_film(z).unsqueeze(1);  // [B, 1, 2D]
     return pe * (1.0 + film.slice(2, 0, D)) + film.slice(2, D, 2 * D);
+}
+
+torch::Tensor MotionDecoderImpl::tempo(const torch::Tensor& z) {
+    return torch::exp(std::log(2.0) * torch::tanh(query_tempo(z)));
 }
 
 torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int64_t T) {

@@ -35,6 +35,9 @@ namespace tv::net {
 // The [max_positions, d] interleaved sinusoidal table (the release's `pe` buffer without its
 // singleton batch axis). Computed once per (rows, d) and cached; thread-safe.
 torch::Tensor positional_encoding_table(int64_t rows, int64_t d);
+// The same encoding at any (fractional) positions [..., T] -> [..., T, d]: sin(p * w_i) at 2i,
+// cos(p * w_i) at 2i + 1, w_i = 10000^(-2i / d). Differentiable in the positions.
+torch::Tensor sinusoidal_encoding(const torch::Tensor& positions, int64_t d);
 
 // nn.MultiheadAttention's parameters (in_proj_weight [3D, D] = q,k,v stacked; in_proj_bias;
 // out_proj) with the two uses TEMOS makes of it.
@@ -236,13 +239,18 @@ public:
 
     DecoderStack seqTransDecoder{nullptr};
     torch::nn::Linear final_layer{nullptr};
-    torch::nn::Linear query_film{nullptr};  // only with arch.decoder_query_film
+    torch::nn::Linear query_film{nullptr};   // only with arch.decoder_query_film
+    torch::nn::Linear query_tempo{nullptr};  // only with arch.decoder_query_tempo
     TemosArch arch;
     bool bf16 = false;
 
-private:
-    // [1 or B, T, D]: the sinusoidal encoding, modulated by z with arch.decoder_query_film.
+    // [1 or B, T, D]: the sinusoidal encoding (at positions t * tempo with
+    // arch.decoder_query_tempo), modulated by z with arch.decoder_query_film.
     torch::Tensor time_queries(const torch::Tensor& z, int64_t frames);
+    // [B, 1]: the tempo r(z) of arch.decoder_query_tempo (see model/temos_net.h).
+    torch::Tensor tempo(const torch::Tensor& z);
+
+private:
     // [1, T, D]: norm1(PE + self_attn(PE)) of layer 0 for the release's queries, kept per length
     // once keep_first_block_per_length() was called.
     torch::Tensor shared_first_block(int64_t frames);

@@ -33,13 +33,17 @@ void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
         throw InputError("--init: " + o.init_from + " has layers " + std::to_string(a.num_layers) + ", latent " +
                          std::to_string(a.latent_dim) + ", ff " + std::to_string(a.ff_size) + ", heads " +
                          std::to_string(a.num_heads) + ", unlike the options");
-    const bool adds_film = o.arch.query_film && a.decoder_queries != "latent_film";
-    if (!o.arch.query_film && a.decoder_queries == "latent_film")
+    const bool has_tempo = a.decoder_queries == "latent_film_tempo";
+    const bool has_film = a.decoder_queries == "latent_film" || has_tempo;
+    if (!o.arch.query_film && has_film)
         throw InputError("--init: " + o.init_from + " has a latent-modulated decoder: add --decoder-film");
+    if (!o.arch.query_tempo && has_tempo)
+        throw InputError("--init: " + o.init_from + " has a decoder tempo: add --decoder-tempo");
     for (auto& p : model.named_parameters(true)) {
-        // Adding --decoder-film to a bundle without it keeps its zero-initialised modulation:
-        // training starts from exactly the bundle's function.
-        if (adds_film && p.key().rfind("motiondecoder.query_film.", 0) == 0) continue;
+        // Adding --decoder-film or --decoder-tempo to a bundle without it keeps the new module's
+        // zero initialisation: training starts from exactly the bundle's function.
+        if (!has_film && p.key().rfind("motiondecoder.query_film.", 0) == 0) continue;
+        if (!has_tempo && p.key().rfind("motiondecoder.query_tempo.", 0) == 0) continue;
         const TensorInfo* info = bundle.weights.find(p.key());
         if (!info) throw InputError("--init: " + o.init_from + " has no tensor '" + p.key() + "'");
         if (info->numel() != p.value().numel())
@@ -93,7 +97,8 @@ void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const M
     cfg.architecture.ff_size = o.arch.ff;
     cfg.architecture.num_heads = o.arch.heads;
     cfg.architecture.num_layers = o.arch.layers;
-    cfg.architecture.decoder_queries = o.arch.query_film ? "latent_film" : "positional";
+    cfg.architecture.decoder_queries =
+        o.arch.query_tempo ? "latent_film_tempo" : o.arch.query_film ? "latent_film" : "positional";
     cfg.architecture.dropout = o.dropout;
     cfg.text_encoder.kind = TextEncoderKind::kGlove;
     cfg.text_encoder.glove.vocab_size = table.size();
@@ -157,7 +162,8 @@ void save_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim:
     state["model_file"] = model_file;
     state["optimizer_file"] = optimizer_file;
     state["options"] = {{"layers", o.arch.layers}, {"latent", o.arch.latent}, {"ff", o.arch.ff},
-                        {"heads", o.arch.heads}, {"decoder_film", o.arch.query_film}, {"seed", o.seed},
+                        {"heads", o.arch.heads}, {"decoder_film", o.arch.query_film},
+                        {"decoder_tempo", o.arch.query_tempo}, {"seed", o.seed},
                         {"batch", o.batch},      {"lr", o.lr}};
     state["history"] = history_json(c.history);
     write_file_atomically((fs::path(dir) / "state.json").string(), state.dump(1));
@@ -181,10 +187,12 @@ CheckpointState load_checkpoint(const std::string& dir, net::TemosNet& model, to
     }
     const auto& a = state.at("options");
     if (a.at("layers") != o.arch.layers || a.at("latent") != o.arch.latent || a.at("ff") != o.arch.ff ||
-        a.at("heads") != o.arch.heads || a.value("decoder_film", false) != o.arch.query_film)
+        a.at("heads") != o.arch.heads || a.value("decoder_film", false) != o.arch.query_film ||
+        a.value("decoder_tempo", false) != o.arch.query_tempo)
         throw InputError("--resume: the checkpoint's architecture (layers " + a.at("layers").dump() + ", latent " +
                          a.at("latent").dump() + ", ff " + a.at("ff").dump() + ", heads " + a.at("heads").dump() +
                          ", decoder film " + a.value("decoder_film", nlohmann::json(false)).dump() +
+                         ", decoder tempo " + a.value("decoder_tempo", nlohmann::json(false)).dump() +
                          ") differs from the options");
     torch::load(model, (fs::path(dir) / state.value("model_file", std::string("model.pt"))).string());
     torch::load(optimizer, (fs::path(dir) / state.value("optimizer_file", std::string("optimizer.pt"))).string());

@@ -118,6 +118,7 @@ void check_options(const TrainOptions& o) {
     if (o.crop_frames != 0 && o.crop_frames < 10) throw InputError("--crop: expected 0 or at least 10 frames");
     if (o.snapshot_every < 0) throw InputError("--snapshot-every: expected >= 0");
     if (o.resume && !o.init_from.empty()) throw InputError("--init: cannot be combined with --resume");
+    if (o.arch.query_tempo && !o.arch.query_film) throw InputError("--decoder-tempo: needs --decoder-film");
 }
 
 // The learning rate of step `step` (0-based) under the warm-up and cosine options (train.h).
@@ -242,7 +243,8 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
     for (int i : d.train_clips)
         clips.push_back(d.ds.clips[i].name + ":" + std::to_string(d.ds.clips[i].features.frames));
     return {{"--layers", o.arch.layers}, {"--latent", o.arch.latent}, {"--ff", o.arch.ff}, {"--heads", o.arch.heads},
-            {"--decoder-film", o.arch.query_film}, {"--dropout", o.dropout}, {"--batch", o.batch}, {"--lr", o.lr},
+            {"--decoder-film", o.arch.query_film}, {"--decoder-tempo", o.arch.query_tempo},
+            {"--dropout", o.dropout}, {"--batch", o.batch}, {"--lr", o.lr},
             {"--seed", o.seed},
             {"--epochs", o.epochs}, {"--text-weight", o.text_rec_weight}, {"--kl-weight", o.kl_weight},
             {"--word-dropout", o.word_dropout}, {"--min-clips-per-content", o.min_clips_per_content},
@@ -400,6 +402,7 @@ TemosArch make_arch(const TrainOptions& o) {
     a.num_layers = o.arch.layers;
     a.num_heads = o.arch.heads;
     a.decoder_query_film = o.arch.query_film;
+    a.decoder_query_tempo = o.arch.query_tempo;
     a.dropout = o.dropout;
     a.text_kind = "glove";
     a.text_width = kGloveDim;
@@ -488,7 +491,8 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     {
         std::ostringstream s;
         s << "model: layers " << o.arch.layers << ", latent " << o.arch.latent << ", ff " << o.arch.ff << ", heads "
-          << o.arch.heads << (o.arch.query_film ? ", decoder queries modulated by the latent" : "") << ", " << n_params
+          << o.arch.heads << (o.arch.query_film ? ", decoder queries modulated by the latent" : "")
+          << (o.arch.query_tempo ? " at a tempo it sets" : "") << ", " << n_params
           << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay
           << ", batch " << global_batch << (world > 1 ? " (" + world_label(world) + ")" : std::string()) << ", "
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");

@@ -34,14 +34,15 @@
 
 namespace tv {
 
-// The architecture `temos-viz train` takes (--layers, --latent, --ff, --heads, --decoder-film); the
-// defaults are the paper's.
+// The architecture `temos-viz train` takes (--layers, --latent, --ff, --heads, --decoder-film,
+// --decoder-tempo); the defaults are the paper's.
 struct ArchSizes {
     int layers = 6;
     int latent = 256;
     int ff = 1024;
     int heads = 4;
-    bool query_film = false;  // --decoder-film: TemosArch::decoder_query_film
+    bool query_film = false;   // --decoder-film: TemosArch::decoder_query_film
+    bool query_tempo = false;  // --decoder-tempo (with query_film): TemosArch::decoder_query_tempo
 };
 
 struct TrainOptions {

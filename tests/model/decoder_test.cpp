@@ -197,6 +197,55 @@ TEST(TemosNet, LatentFilmStartsAsTheReleaseDecoderAndThenDependsOnZPerFrame) {
     EXPECT_GT(max_abs_diff(fast, plain->decode_same_length(z, 30)), 1e-2);
 }
 
+TEST(TemosNet, LatentTempoStartsAsTheFilmDecoderAndRunsTheEncodingAtItsTempo) {
+    TemosArch arch = tiny_arch();
+    arch.decoder_query_film = true;
+    torch::manual_seed(4);
+    tv::net::MotionDecoder film(arch);
+    arch.decoder_query_tempo = true;
+    torch::manual_seed(4);
+    tv::net::MotionDecoder tempo(arch);
+    // One more Linear D -> 1, listed in the module's order.
+    std::vector<std::string> listed, registered;
+    for (const auto& s : tv::temos_expected_tensors(arch, false))
+        if (s.name.rfind("motiondecoder.", 0) == 0) listed.push_back(s.name.substr(14));
+    for (const auto& p : tempo->named_parameters()) registered.push_back(p.key());
+    EXPECT_EQ(listed, registered);
+    EXPECT_EQ(listed.back(), "query_tempo.bias");
+
+    film->eval();
+    tempo->eval();
+    auto z = torch::randn({3, 16});
+    c10::InferenceMode guard;
+    // Zero-initialised tempo 1: exactly the film decoder (here with a random modulation).
+    film->query_film->weight.normal_(0.0, 0.5);
+    tempo->query_film->weight.copy_(film->query_film->weight);
+    EXPECT_LT(max_abs_diff(tempo->decode_same_length(z, 30), film->decode_same_length(z, 30)), 1e-6);
+
+    // A tempo that depends on z: each sample's queries are the encoding at t * r(z), r within
+    // 0.5..2; at r = 1.5 frame 2 holds the encoding of position 3.
+    tempo->query_tempo->weight.normal_(0.0, 1.0);
+    const auto r = tempo->tempo(z);  // [3, 1]
+    ASSERT_EQ(r.sizes(), (std::vector<int64_t>{3, 1}));
+    EXPECT_GT(r.max().item<double>() - r.min().item<double>(), 0.05) << r;
+    EXPECT_TRUE((r >= 0.5).all().item<bool>() && (r <= 2.0).all().item<bool>()) << r;
+    tempo->query_film->weight.zero_();
+    const auto q = tempo->time_queries(z, 12);  // [3, 12, 16]
+    const auto table = tv::net::positional_encoding_table(100, 16);
+    for (int64_t b = 0; b < 3; ++b)
+        for (int64_t t = 0; t < 12; ++t) {
+            const auto at = tv::net::sinusoidal_encoding(torch::full({1}, t * r[b][0].item<float>()), 16)[0];
+            EXPECT_LT(max_abs_diff(q[b][t], at), 1e-5) << b << " " << t;
+        }
+    tempo->query_tempo->weight.zero_();
+    tempo->query_tempo->bias.fill_(std::atanh(std::log(1.5) / std::log(2.0)));
+    EXPECT_LT(max_abs_diff(tempo->time_queries(z, 12)[1][2], table[3]), 1e-5);
+    // The fast path equals the general one at a z-dependent tempo.
+    tempo->query_tempo->weight.normal_(0.0, 1.0);
+    EXPECT_LT(max_abs_diff(tempo->decode_same_length(z, 20), tempo->forward(z, torch::ones({3, 20}, torch::kBool))),
+              1e-5);
+}
+
 TEST(TemosNet, KeyPaddingMasksMakePaddingInvisible) {
     torch::manual_seed(6);
     tv::TemosArch arch;

@@ -42,7 +42,8 @@ struct TemosArch {
     // channels' frequencies differ by 10000^(2 / latent_dim) (13 % at 128), so a step (about 0.5 rad
     // per frame at 12.5 fps) whose cadence falls between two of them drifts a quarter cycle out of
     // phase in about 4 s, and the decoder learns the average of the cadences: limbs that barely move.
-    // With r(z) every channel's frequency follows the latent.
+    // With r(z) every channel's frequency follows the latent; training teaches r the cycle length
+    // of each periodic clip (train/losses.cpp), since through sin(t * r * w) alone it stays at 1.
     // config.json "decoder_queries": "latent_film_tempo".
     bool decoder_query_tempo = false;
 

@@ -2,6 +2,7 @@
 #include "train/train_torch.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "motion/error.h"
 
@@ -21,6 +22,12 @@ Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames
         s.start = std::uniform_int_distribution<int>(0, f->frames - crop_frames)(rng);
         s.frames = crop_frames;
     }
+    if (starts.size() >= 2) {
+        std::vector<int> gaps;
+        for (size_t i = 1; i < starts.size(); ++i) gaps.push_back(starts[i] - starts[i - 1]);
+        std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+        s.cycle_frames = gaps[gaps.size() / 2];
+    }
     return s;
 }
 
@@ -34,9 +41,14 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     std::vector<float> feats(static_cast<size_t>(B * T * kNumFeatures), 0.0f);
     std::vector<int64_t> lengths(B), ids(static_cast<size_t>(B * L), 0);
     std::vector<uint8_t> wvalid(static_cast<size_t>(B * L), 0);
+    std::vector<float> log_tempo(B, 0.0f), has_cycle(B, 0.0f);
     for (int64_t b = 0; b < B; ++b) {
         const Sample& s = samples[b];
         lengths[b] = s.frames;
+        if (s.cycle_frames > 0) {
+            log_tempo[b] = static_cast<float>(std::log(kReferenceCycleFrames / s.cycle_frames));
+            has_cycle[b] = 1.0f;
+        }
         for (int t = 0; t < s.frames; ++t)
             for (int d = 0; d < kNumFeatures; ++d)
                 feats[(b * T + t) * kNumFeatures + d] =
@@ -48,6 +60,8 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     }
     Batch batch;
     batch.features = torch::from_blob(feats.data(), {B, T, kNumFeatures}, torch::kFloat32).clone();
+    batch.log_tempo = torch::tensor(log_tempo);
+    batch.has_cycle = torch::tensor(has_cycle);
     batch.valid = net::lengths_to_valid(torch::from_blob(lengths.data(), {B}, torch::kInt64).clone(), T);
     const auto id_tensor = torch::from_blob(ids.data(), {B * L}, torch::kInt64).clone();
     batch.words_valid = torch::from_blob(wvalid.data(), {B, L}, torch::kUInt8).clone().to(torch::kBool);

@@ -148,6 +148,19 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     } else {
         l.velocity = torch::zeros({});
     }
+    if (model.motiondecoder->query_tempo) {
+        // Both paths' tempo follows the clip's own cycle (squared error of log tempo, periodic
+        // clips only). Learnt from the reconstruction alone, through sin(t * r * w), the tempo
+        // stayed within 2 % of 1: every cycle of phase error is another local minimum.
+        const auto error = [&](const torch::Tensor& z) {
+            return ((torch::log(model.motiondecoder->tempo(z)).squeeze(1) - batch.log_tempo).pow(2) * batch.has_cycle)
+                .sum();
+        };
+        l.tempo = (error(zt) + error(zm)) / n.clips;
+        l.total = l.total + l.tempo;
+    } else {
+        l.tempo = torch::zeros({});
+    }
     return l;
 }
 

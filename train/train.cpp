@@ -119,6 +119,7 @@ void check_options(const TrainOptions& o) {
     if (o.snapshot_every < 0) throw InputError("--snapshot-every: expected >= 0");
     if (o.resume && !o.init_from.empty()) throw InputError("--init: cannot be combined with --resume");
     if (o.arch.query_tempo && !o.arch.query_film) throw InputError("--decoder-tempo: needs --decoder-film");
+    if (o.arch.query_tempo && !o.phase_align) throw InputError("--decoder-tempo: needs --phase-align (its cycles)");
 }
 
 // The learning rate of step `step` (0-based) under the warm-up and cosine options (train.h).
@@ -332,7 +333,7 @@ uint64_t step_noise_seed(uint64_t seed, long long step) { return seed * 26544357
 
 // Sums of a step's or a validation pass's loss terms, in the order all_reduce_sum carries them.
 struct LossSums {
-    double total = 0, rec_text = 0, rec_motion = 0, kl = 0, latent = 0, velocity = 0;
+    double total = 0, rec_text = 0, rec_motion = 0, kl = 0, latent = 0, velocity = 0, tempo = 0;
     void add(const Losses& l, double weight) {
         total += weight * l.total.item<double>();
         rec_text += weight * l.rec_text.item<double>();
@@ -340,6 +341,7 @@ struct LossSums {
         kl += weight * l.kl.item<double>();
         latent += weight * l.latent.item<double>();
         velocity += weight * l.velocity.item<double>();
+        tempo += weight * l.tempo.item<double>();
     }
 };
 
@@ -558,7 +560,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
             // Gradients, the step's loss terms and rank 0's stop decision travel in one all-reduce.
             const bool over_budget = comm.is_writer() && (seconds_since(session_start) > budget || g_stop_requested);
             auto scalars = torch::tensor({step.total, step.rec_text, step.rec_motion, step.kl, step.latent,
-                                          step.velocity, over_budget ? 1.0 : 0.0}, torch::kFloat64);
+                                          step.velocity, step.tempo, over_budget ? 1.0 : 0.0}, torch::kFloat64);
             std::vector<torch::Tensor> reduced;
             for (auto& p : params) {
                 if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
@@ -577,7 +579,8 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
             sums.kl += t[3];
             sums.latent += t[4];
             sums.velocity += t[5];
-            if (t[6] > 0) result.stopped_by_time = true;
+            sums.tempo += t[6];
+            if (t[7] > 0) result.stopped_by_time = true;
             const double el = seconds_since(session_start);
             const double its = session_steps / std::max(el, 1e-9);
             if (tty || std::chrono::duration<double>(Clock::now() - last_line).count() > 30) {
@@ -588,11 +591,11 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
                 char line[512];
                 std::snprintf(line, sizeof line,
                               "epoch %d/%d [%s%s] %d/%d  %.2f it/s x %s  ETA %s  loss %.4f (text %.4f motion %.4f kl "
-                              "%.3f latent %.4f velocity %.4f)",
+                              "%.3f latent %.4f velocity %.4f tempo %.4f)",
                               epoch, o.epochs, std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
                               nb, batches_per_epoch, its, world_label(world).c_str(), format_duration(eta).c_str(),
                               sums.total / nb, sums.rec_text / nb, sums.rec_motion / nb, sums.kl / nb,
-                              sums.latent / nb, sums.velocity / nb);
+                              sums.latent / nb, sums.velocity / nb, sums.tempo / nb);
                 if (tty && o.progress_bar && comm.is_writer()) {
                     std::fprintf(stderr, "\r%s\x1b[K", line);
                     std::fflush(stderr);
@@ -624,11 +627,13 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
         last_done_epoch = epoch;
         char line[600];
         std::snprintf(line, sizeof line,
-                      "epoch %d done%s: train loss %.4f (text %.4f motion %.4f kl %.3f latent %.4f velocity %.4f)  val "
+                      "epoch %d done%s: train loss %.4f (text %.4f motion %.4f kl %.3f latent %.4f velocity %.4f tempo "
+                      "%.4f)  val "
                       "loss %.4f (text %.4f motion %.4f)  val limb speed / real: motion path %.2f, text path %.2f  lr "
                       "%.2g  %lld steps, %.2f it/s x %s, %s elapsed",
                       epoch, nb < batches_per_epoch ? " (partial)" : "", rec.train_loss, rec.train_rec_text,
-                      rec.train_rec_motion, rec.train_kl, rec.train_latent, sums.velocity / nb, rec.val_loss,
+                      rec.train_rec_motion, rec.train_kl, rec.train_latent, sums.velocity / nb, sums.tempo / nb,
+                      rec.val_loss,
                       rec.val_rec_text, rec.val_rec_motion, rec.val_limb_motion, rec.val_limb_text, rec.lr, steps,
                       session_steps / std::max(seconds_since(session_start), 1e-9), world_label(world).c_str(),
                       format_duration(rec.seconds).c_str());

@@ -39,11 +39,12 @@ struct Sample {
     std::vector<int> word_ids;
     int start = 0;
     int frames = 0;
+    double cycle_frames = 0;  // the median distance of the clip's cycle starts; 0 = not periodic
 };
 
 // A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it. With
 // `starts` (phase-aligned training), the clip or window begins at one of those frames, drawn at
-// random among those that leave at least 10 frames.
+// random among those that leave at least 10 frames, and the sample's cycle length is theirs.
 Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
                    const std::vector<int>& starts = {});
 
@@ -52,7 +53,13 @@ struct Batch {
     torch::Tensor valid;      // [B, T] bool
     torch::Tensor words;      // [B, L, 100]
     torch::Tensor words_valid;  // [B, L] bool
+    // [B]: the tempo the decoder should run at for each clip's cycle (--decoder-tempo), as
+    // log(kReferenceCycleFrames / cycle_frames), and 1 where the clip has a cycle (else 0).
+    torch::Tensor log_tempo, has_cycle;
 };
+
+// The cycle length that tempo 1 stands for: about a walking stride (0.9 Hz at 12.5 fps).
+constexpr double kReferenceCycleFrames = 14.0;
 
 Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table);
 
@@ -104,7 +111,7 @@ torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& 
                                  const torch::Tensor& dim_weights);
 
 struct Losses {
-    torch::Tensor total, rec_text, rec_motion, kl, latent, velocity;
+    torch::Tensor total, rec_text, rec_motion, kl, latent, velocity, tempo;
     // What validation_limb_speeds reuses: the text path's decoded features and the motion
     // encoder's mean.
     torch::Tensor decoded_text, motion_mu;

@@ -1,10 +1,12 @@
 // The limb-weighted reconstruction loss (train --limb-weight): weight 1 is the paper's plain
 // SmoothL1 sum, and an error in a wrist or ankle coordinate counts W times while any other dim
 // counts once. Best-of-K text sampling (train --text-samples): the text path's loss is, clip by
-// clip, that of the best of its K noises.
+// clip, that of the best of its K noises. The decoder tempo (train --decoder-tempo) is taught each
+// periodic clip's cycle length.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -104,6 +106,41 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
     const auto chosen = std::get<1>(all.min(1));
     EXPECT_FALSE((chosen == chosen[0]).all().item<bool>()) << all;
     EXPECT_LT(best.rec_text.item<double>(), 0.99 * (errors[0].sum().item<double>() / (4.0 * 20 * kNumFeatures)));
+}
+
+TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
+    net::register_glove_backbone();
+    TemosArch arch;
+    arch.latent_dim = 16;
+    arch.ff_size = 32;
+    arch.num_layers = 1;
+    arch.num_heads = 2;
+    arch.text_kind = "glove";
+    arch.text_width = kGloveDim;
+    arch.decoder_query_film = arch.decoder_query_tempo = true;
+    net::TemosNet model(arch);
+
+    Features periodic = make_features(40), still = make_features(30);
+    std::mt19937_64 rng(1);
+    // Cycle starts 8 frames apart but one gap of 10: the median gap is the cycle.
+    const Sample cyclic = make_sample(&periodic, {1}, 0, rng, {4, 12, 20, 30, 38});
+    EXPECT_EQ(cyclic.cycle_frames, 8.0);
+    EXPECT_EQ(make_sample(&still, {1}, 0, rng).cycle_frames, 0.0);
+
+    FeatureStats stats;
+    stats.std.fill(1.0f);
+    const Shard shard = make_shard({cyclic, make_sample(&still, {2}, 0, rng)}, 0, 1, stats,
+                                   torch::randn({4, kGloveDim}), 16, 3);
+    const double target = std::log(kReferenceCycleFrames / 8.0);
+    EXPECT_NEAR(shard.batch.log_tempo[0].item<double>(), target, 1e-6);
+    EXPECT_EQ(shard.batch.has_cycle[1].item<float>(), 0.0f);
+    // At tempo 1 (the zero-initialised start) both paths miss by the whole target, for the
+    // periodic clip only; the mean runs over both clips.
+    const Losses l = compute_losses(*model, shard, TrainOptions{}, {});
+    EXPECT_NEAR(l.tempo.item<double>(), 2 * target * target / 2, 1e-6);
+    // The loss pulls the tempo towards the clip's (here up: 14 / 8 > 1).
+    l.tempo.backward();
+    EXPECT_LT(model->motiondecoder->query_tempo->bias.grad().item<double>(), 0.0);
 }
 
 }  // namespace

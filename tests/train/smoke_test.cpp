@@ -73,14 +73,17 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("text path trained on the best of 3 samples"), std::string::npos) << log;
     EXPECT_EQ(Temos::load(film)->config().architecture.decoder_queries, "latent_film");
     // --decoder-tempo on top of the film bundle (its tempo starts at 1, the same function); it
-    // needs --decoder-film, and a tempo bundle cannot be continued without it.
+    // needs --decoder-film and --phase-align, and a tempo bundle cannot be continued without it.
     const std::string tempo = dir + "/tempo";
-    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --init " + film + " --out " + tempo, &log), 0) << log;
+    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + film + " --out " + tempo, &log), 0)
+        << log;
     EXPECT_NE(log.find("decoder queries modulated by the latent at a tempo it sets"), std::string::npos) << log;
     EXPECT_EQ(Temos::load(tempo)->config().architecture.decoder_queries, "latent_film_tempo");
     EXPECT_EQ(Temos::load(tempo)->generate("a person walks forward", GenerateOptions{}).motions.size(), 1u);
     EXPECT_EQ(test::run_command(cmd + " --decoder-tempo --out " + dir + "/nofilm", &log), 2) << log;
     EXPECT_NE(log.find("--decoder-tempo: needs --decoder-film"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --decoder-tempo --out " + dir + "/noalign", &log), 2) << log;
+    EXPECT_NE(log.find("--decoder-tempo: needs --phase-align"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --init " + tempo + " --out " + dir + "/untempo", &log), 2) << log;
     EXPECT_NE(log.find("has a decoder tempo: add --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(cmd + " --init " + film + " --out " + dir + "/unfilm", &log), 2) << log;

@@ -158,8 +158,9 @@ void log_line(const std::string& s) {
 
 // --bench: the same training step in C++ and in PyTorch eager, as a ratio.
 int run_train_bench(const TrainOptions& o) {
-    if (o.arch.query_film)
-        throw InputError("--bench: the PyTorch reference step has the release's decoder; leave out --decoder-film");
+    if (o.arch.query_film || o.arch.query_tempo)
+        throw InputError(
+            "--bench: the PyTorch reference step has the release's decoder; leave out --decoder-film and --decoder-tempo");
     StepBenchmark b;
     b.arch = o.arch;
     b.batch = o.batch;
@@ -393,7 +394,7 @@ int run_train(const std::vector<std::string>& args) {
         // --quick sets a small architecture; explicit sizes given after it still win.
         TrainOptions q = o;
         apply_quick_settings(q, max_minutes_given);
-        if (!arch_given) o.arch = q.arch;  // the sizes (q is a copy of o: --decoder-film is kept)
+        if (!arch_given) o.arch = q.arch;  // the sizes (q is a copy of o: the decoder flags are kept)
         o.vocab_rank = q.vocab_rank;
         o.max_minutes = q.max_minutes;
     }

@@ -169,7 +169,8 @@ BundleConfig parse_bundle_config(const std::string& json_text, const std::string
     arch.activation = a.choice("activation", {"gelu", "relu"});
     arch.nfeats = a.integer("nfeats", 1, 1 << 16);
     arch.max_frames = a.integer("max_frames", 1, 1 << 20);
-    if (a.has("decoder_queries")) arch.decoder_queries = a.choice("decoder_queries", {"positional", "latent_film", "latent_film_tempo"});
+    if (a.has("decoder_queries"))
+        arch.decoder_queries = a.choice("decoder_queries", {"positional", "latent_film", "latent_film_tempo"});
     if (arch.latent_dim % arch.num_heads != 0)
         a.fail("num_heads", std::to_string(arch.num_heads) + " does not divide latent_dim " +
                                 std::to_string(arch.latent_dim));

@@ -33,15 +33,16 @@ struct TemosArch {
     // cross-attention to one memory token, which adds the same vector to every frame, so the
     // phase of a periodic motion must be built by the nonlinearities; with it the first linear
     // map already sees a z-dependent mix of the sinusoids, i.e. any phase and amplitude per
-    // frequency. config.json "decoder_queries": "latent_film".
+    // frequency. config.json "decoder_queries": "latent_film" (or "latent_film_tempo", below).
     bool decoder_query_film = false;
     // Not in the release, on top of decoder_query_film: the encoding is taken at positions t * r(z),
     // a tempo r = exp(ln 2 * tanh(motiondecoder.query_tempo(z))) in 0.5..2, that Linear
     // latent_dim -> 1 initialised to zero (r = 1: the film decoder). Scaling and mixing fixed
     // frequencies cannot make a cycle of another frequency hold its phase over a clip: neighbouring
-    // channels' frequencies differ by 10000^(2 / latent_dim) (13 % at 128), so a step (about 0.5 rad
-    // per frame at 12.5 fps) whose cadence falls between two of them drifts a quarter cycle out of
-    // phase in about 4 s, and the decoder learns the average of the cadences: limbs that barely move.
+    // channels' frequencies differ by a factor 10000^(2 / latent_dim) (1.155 at 128), so a stride
+    // (about 14 frames, 0.45 rad per frame at 12.5 fps) whose cadence falls between two of them
+    // drifts a quarter cycle out of phase within a few seconds, and the decoder learns the average
+    // of the cadences: limbs that barely move.
     // With r(z) every channel's frequency follows the latent; training teaches r the cycle length
     // of each periodic clip (train/losses.cpp), since through sin(t * r * w) alone it stays at 1.
     // config.json "decoder_queries": "latent_film_tempo".

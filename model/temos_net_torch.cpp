@@ -25,6 +25,7 @@ torch::Tensor positional_encoding_table(int64_t rows, int64_t d) {
 }
 
 torch::Tensor sinusoidal_encoding(const torch::Tensor& positions, int64_t d) {
+    TORCH_CHECK(d % 2 == 0, "the sinusoidal encoding needs an even width, got ", d);
     // The release: position * exp(arange(0, d, 2) * (-ln 10000 / d)); sin on even, cos on odd.
     const auto div_term =
         torch::exp(torch::arange(0, d, 2, torch::kFloat32) * (-std::log(10000.0) / static_cast<double>(d)));
@@ -488,15 +489,16 @@ torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Te
 
 torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T) {
     const int64_t D = arch.latent_dim;
-    auto pe = query_tempo ? sinusoidal_encoding(torch::arange(T, torch::kFloat32) * tempo(z), D)  // [B, T, D]
-                          : positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);  // [1, T, D]
+    auto pe = query_tempo  // [B, T, D] at each sample's tempo, else [1, T, D]
+                  ? sinusoidal_encoding(torch::arange(T, torch::kFloat32) * torch::exp(log_tempo(z)), D)
+                  : positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);
     if (!query_film) return pe;
     auto film = query_film(z).unsqueeze(1);  // [B, 1, 2D]
     return pe * (1.0 + film.slice(2, 0, D)) + film.slice(2, D, 2 * D);
 }
 
-torch::Tensor MotionDecoderImpl::tempo(const torch::Tensor& z) {
-    return torch::exp(std::log(2.0) * torch::tanh(query_tempo(z)));
+torch::Tensor MotionDecoderImpl::log_tempo(const torch::Tensor& z) {
+    return std::log(2.0) * torch::tanh(query_tempo(z));
 }
 
 torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int64_t T) {

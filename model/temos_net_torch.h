@@ -216,17 +216,18 @@ public:
 };
 TORCH_MODULE(MotionEncoder);
 
-// motiondecoder: zeros + PE queries (optionally modulated by z, TemosArch::decoder_query_film),
-// one memory token z, six decoder layers, final_layer.
+// motiondecoder: zeros + PE queries (optionally modulated by z, TemosArch::decoder_query_film, and
+// run at a tempo set by z, decoder_query_tempo), one memory token z, six decoder layers, final_layer.
 class MotionDecoderImpl : public torch::nn::Module {
 public:
     explicit MotionDecoderImpl(const TemosArch& arch);
     // z [B, D], valid [B, T] (frame t of sample b is real) -> normalised features [B, T, 64],
     // padded frames 0. Differentiable; honours train()/eval().
     torch::Tensor forward(const torch::Tensor& z, const torch::Tensor& valid);
-    // Inference for B latents that share one length T (no padding), under InferenceMode: the
-    // first layer's self-attention sees only the positional encoding, identical for every sample,
-    // so it runs once and is broadcast; cross-attention is one vector per layer and sample. May
+    // Inference for B latents that share one length T (no padding), under InferenceMode: with the
+    // release's queries the first layer's self-attention sees only the positional encoding,
+    // identical for every sample, so it runs once and is broadcast (modulated queries differ per
+    // sample and take the general path); cross-attention is one vector per layer and sample. May
     // fill the cache below: not for concurrent calls (tv::Temos serialises its calls).
     torch::Tensor decode_same_length(const torch::Tensor& z, int64_t frames);
     // Store the layers' projection and feed-forward weights as bfloat16 (inference speed; the
@@ -247,8 +248,8 @@ public:
     // [1 or B, T, D]: the sinusoidal encoding (at positions t * tempo with
     // arch.decoder_query_tempo), modulated by z with arch.decoder_query_film.
     torch::Tensor time_queries(const torch::Tensor& z, int64_t frames);
-    // [B, 1]: the tempo r(z) of arch.decoder_query_tempo (see model/temos_net.h).
-    torch::Tensor tempo(const torch::Tensor& z);
+    // [B, 1]: log of the tempo r(z) of arch.decoder_query_tempo (see model/temos_net.h).
+    torch::Tensor log_tempo(const torch::Tensor& z);
 
 private:
     // [1, T, D]: norm1(PE + self_attn(PE)) of layer 0 for the release's queries, kept per length

@@ -41,12 +41,12 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     std::vector<float> feats(static_cast<size_t>(B * T * kNumFeatures), 0.0f);
     std::vector<int64_t> lengths(B), ids(static_cast<size_t>(B * L), 0);
     std::vector<uint8_t> wvalid(static_cast<size_t>(B * L), 0);
-    std::vector<float> log_tempo(B, 0.0f), has_cycle(B, 0.0f);
+    std::vector<float> log_cycle(B, 0.0f), has_cycle(B, 0.0f);
     for (int64_t b = 0; b < B; ++b) {
         const Sample& s = samples[b];
         lengths[b] = s.frames;
         if (s.cycle_frames > 0) {
-            log_tempo[b] = static_cast<float>(std::log(kReferenceCycleFrames / s.cycle_frames));
+            log_cycle[b] = static_cast<float>(std::log(s.cycle_frames));
             has_cycle[b] = 1.0f;
         }
         for (int t = 0; t < s.frames; ++t)
@@ -60,7 +60,7 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     }
     Batch batch;
     batch.features = torch::from_blob(feats.data(), {B, T, kNumFeatures}, torch::kFloat32).clone();
-    batch.log_tempo = torch::tensor(log_tempo);
+    batch.log_cycle_frames = torch::tensor(log_cycle);
     batch.has_cycle = torch::tensor(has_cycle);
     batch.valid = net::lengths_to_valid(torch::from_blob(lengths.data(), {B}, torch::kInt64).clone(), T);
     const auto id_tensor = torch::from_blob(ids.data(), {B * L}, torch::kInt64).clone();

@@ -53,28 +53,55 @@ Motion decoded_motion(const torch::Tensor& normalised, int frames, const Feature
     return features_to_motion(f);
 }
 
+// Puts a module in evaluation mode for a scope, restoring its mode on the way out.
+class EvalModeScope {
+public:
+    explicit EvalModeScope(torch::nn::Module& m) : module_(m), was_training_(m.is_training()) { m.eval(); }
+    ~EvalModeScope() { module_.train(was_training_); }
+    EvalModeScope(const EvalModeScope&) = delete;
+    EvalModeScope& operator=(const EvalModeScope&) = delete;
+
+private:
+    torch::nn::Module& module_;
+    bool was_training_;
+};
+
 // Best-of-K text sampling (--text-samples): of the shard's K text noises per clip, the one whose
 // decoding reconstructs the clip best, [rows, latent]. Chosen without gradient and with the decoder
-// in evaluation mode (no dropout), so the choice depends on the noise alone.
+// in evaluation mode (no dropout), so the choice depends on the noise alone; one noise at a time,
+// so that memory does not grow with K.
 torch::Tensor best_text_noise(net::TemosNetImpl& model, const Shard& shard, const torch::Tensor& mu,
                               const torch::Tensor& logvar, const torch::Tensor& dim_weights) {
     torch::NoGradGuard no_grad;
-    const auto noises = torch::cat({shard.noise_text.unsqueeze(1), shard.more_noise_text}, 1);  // [R, K, L]
-    const int64_t rows = noises.size(0), k = noises.size(1);
-    const auto z = (mu.unsqueeze(1) + torch::exp(logvar / 2).unsqueeze(1) * noises).reshape({rows * k, -1});
+    const EvalModeScope eval_mode(*model.motiondecoder);
+    const auto sigma = torch::exp(logvar / 2);
     const auto& b = shard.batch;
-    const bool was_training = model.motiondecoder->is_training();
-    model.motiondecoder->eval();
-    const auto out = model.motiondecoder->forward(z, b.valid.repeat_interleave(k, 0));
-    model.motiondecoder->train(was_training);
-    auto err = F::smooth_l1_loss(out, b.features.repeat_interleave(k, 0),
-                                 F::SmoothL1LossFuncOptions().reduction(torch::kNone));
-    if (dim_weights.defined()) err = err * dim_weights;
-    const auto best = err.sum({1, 2}).reshape({rows, k}).argmin(1);  // [R]
-    return noises.index({torch::arange(rows), best});
+    auto best_noise = shard.noise_text.clone();
+    auto best_error = reconstruction_errors(model.motiondecoder->forward(mu + sigma * best_noise, b.valid), b.features,
+                                            dim_weights);
+    for (int64_t k = 0; k < shard.more_noise_text.size(1); ++k) {
+        const auto noise = shard.more_noise_text.select(1, k);
+        const auto error = reconstruction_errors(model.motiondecoder->forward(mu + sigma * noise, b.valid),
+                                                 b.features, dim_weights);
+        const auto better = error < best_error;  // [R]; ties keep the earlier noise
+        best_noise = torch::where(better.unsqueeze(1), noise, best_noise);
+        best_error = torch::where(better, error, best_error);
+    }
+    return best_noise;
 }
 
 }  // namespace
+
+double tempo_reference_frames(int64_t latent_dim) {
+    constexpr double kStrideFrames = 14.0;
+    double best = 0;
+    for (int64_t i = 0; 2 * i < latent_dim; ++i) {
+        const double period = 2 * M_PI * std::pow(10000.0, 2.0 * static_cast<double>(i) / static_cast<double>(latent_dim));
+        if (best == 0 || std::abs(std::log(period / kStrideFrames)) < std::abs(std::log(best / kStrideFrames)))
+            best = period;
+    }
+    return best;
+}
 
 torch::Tensor reconstruction_dim_weights(double limb_weight) {
     if (limb_weight == 1.0) return {};
@@ -84,10 +111,17 @@ torch::Tensor reconstruction_dim_weights(double limb_weight) {
     return torch::tensor(w);
 }
 
+torch::Tensor reconstruction_errors(const torch::Tensor& out, const torch::Tensor& target,
+                                    const torch::Tensor& dim_weights) {
+    auto error = F::smooth_l1_loss(out, target, F::SmoothL1LossFuncOptions().reduction(torch::kNone));
+    if (dim_weights.defined()) error = error * dim_weights;
+    return error.sum({1, 2});
+}
+
 torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& target,
                                  const torch::Tensor& dim_weights) {
     if (!dim_weights.defined()) return smooth_l1_sum(out, target);
-    return (F::smooth_l1_loss(out, target, F::SmoothL1LossFuncOptions().reduction(torch::kNone)) * dim_weights).sum();
+    return reconstruction_errors(out, target, dim_weights).sum();
 }
 
 torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<int>& clips) {
@@ -117,7 +151,7 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     const auto dt = model.textencoder->head(batch.words, batch.words_valid);
     const auto dm = model.motionencoder->forward(batch.features, batch.valid);
     const auto noise_text = shard.more_noise_text.defined()
-                                ? best_text_noise(model, shard, dt.mu.detach(), dt.logvar.detach(), dim_weights)
+                                ? best_text_noise(model, shard, dt.mu, dt.logvar, dim_weights)
                                 : shard.noise_text;
     const auto zt = dt.mu + torch::exp(dt.logvar / 2) * noise_text;
     const auto zm = dm.mu + torch::exp(dm.logvar / 2) * shard.noise_motion;
@@ -150,11 +184,15 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     }
     if (model.motiondecoder->query_tempo) {
         // Both paths' tempo follows the clip's own cycle (squared error of log tempo, periodic
-        // clips only). Learnt from the reconstruction alone, through sin(t * r * w), the tempo
-        // stayed within 2 % of 1: every cycle of phase error is another local minimum.
+        // clips only; targets kept inside the tempo's range 0.5..2). Learnt from the
+        // reconstruction alone, through sin(t * r * w), the tempo stayed within 2 % of 1: every
+        // cycle of phase error is another local minimum. Validation clips are not phase-aligned
+        // and have no cycle, so the validation loss stays comparable with runs without a tempo.
+        const double log_reference = std::log(tempo_reference_frames(model.motiondecoder->arch.latent_dim));
+        const double reach = 0.95 * std::log(2.0);
+        const auto target = (log_reference - batch.log_cycle_frames).clamp(-reach, reach);
         const auto error = [&](const torch::Tensor& z) {
-            return ((torch::log(model.motiondecoder->tempo(z)).squeeze(1) - batch.log_tempo).pow(2) * batch.has_cycle)
-                .sum();
+            return ((model.motiondecoder->log_tempo(z).squeeze(1) - target).pow(2) * batch.has_cycle).sum();
         };
         l.tempo = (error(zt) + error(zm)) / n.clips;
         l.total = l.total + l.tempo;

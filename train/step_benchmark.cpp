@@ -56,8 +56,7 @@ StepBenchmarkResult benchmark_train_step(const StepBenchmark& c) {
             reduce_bytes0 = comm.reduced_bytes();
         }
         const auto t0 = std::chrono::steady_clock::now();
-        const Shard shard = make_shard(global, comm.rank(), comm.world_size(), stats, table, o.arch.latent, i,
-                                       o.text_samples);
+        const Shard shard = make_shard(global, comm.rank(), comm.world_size(), stats, table, o.arch.latent, i);
         const Losses l = compute_losses(*model, shard, o, torch::Tensor());
         optimizer.zero_grad();
         l.total.backward();

@@ -53,13 +53,10 @@ struct Batch {
     torch::Tensor valid;      // [B, T] bool
     torch::Tensor words;      // [B, L, 100]
     torch::Tensor words_valid;  // [B, L] bool
-    // [B]: the tempo the decoder should run at for each clip's cycle (--decoder-tempo), as
-    // log(kReferenceCycleFrames / cycle_frames), and 1 where the clip has a cycle (else 0).
-    torch::Tensor log_tempo, has_cycle;
+    // [B]: log of each clip's Sample::cycle_frames, and 1 where it has a cycle (else 0), for the
+    // decoder tempo's loss (--decoder-tempo).
+    torch::Tensor log_cycle_frames, has_cycle;
 };
-
-// The cycle length that tempo 1 stands for: about a walking stride (0.9 Hz at 12.5 fps).
-constexpr double kReferenceCycleFrames = 14.0;
 
 Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table);
 
@@ -97,6 +94,11 @@ std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::str
 
 // [SECTION] Losses (train/losses.cpp)
 
+// The cycle length (frames) that decoder tempo 1 stands for: the period of the time encoding's
+// channel nearest a walking stride (14 frames, 0.9 Hz at 12.5 fps), 14.9 frames at latent 128.
+// A cycle decoded at tempo reference / cycle then runs exactly at that channel's frequency.
+double tempo_reference_frames(int64_t latent_dim);
+
 // Per dimension, std of the normalised features' frame-to-frame differences over `clips` (originals
 // and mirrors), as the reciprocal that velocity_loss multiplies by.
 torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<int>& clips);
@@ -109,6 +111,9 @@ torch::Tensor reconstruction_dim_weights(double limb_weight);
 // weight (`dim_weights` undefined: all 1, the same arithmetic as the unweighted sum).
 torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& target,
                                  const torch::Tensor& dim_weights);
+// The same per sequence, [N] (summed over frames and dims).
+torch::Tensor reconstruction_errors(const torch::Tensor& out, const torch::Tensor& target,
+                                    const torch::Tensor& dim_weights);
 
 struct Losses {
     torch::Tensor total, rec_text, rec_motion, kl, latent, velocity, tempo;

@@ -89,6 +89,9 @@ TEST(Bundle, ConfigRoundTripsExactly) {
     tv::BundleConfig f = c;
     f.architecture.decoder_queries = "latent_film";
     EXPECT_EQ(tv::parse_bundle_config(tv::bundle_config_to_json(f), "mem").architecture.decoder_queries, "latent_film");
+    f.architecture.decoder_queries = "latent_film_tempo";
+    EXPECT_EQ(tv::parse_bundle_config(tv::bundle_config_to_json(f), "mem").architecture.decoder_queries,
+              "latent_film_tempo");
     // Bundles written before the field existed have the release's decoder.
     EXPECT_EQ(tv::parse_bundle_config(edited([](json& j) { j["architecture"].erase("decoder_queries"); }), "m")
                   .architecture.decoder_queries,
@@ -107,7 +110,8 @@ TEST(Bundle, ConfigErrorsNameTheField) {
     EXPECT_HAS(parse_error([](json& j) { j["architecture"]["activation"] = "swish"; }),
                "field 'architecture.activation': \"swish\" is not one of \"gelu\", \"relu\"");
     EXPECT_HAS(parse_error([](json& j) { j["architecture"]["decoder_queries"] = "film"; }),
-               "field 'architecture.decoder_queries': \"film\" is not one of \"positional\", \"latent_film\"");
+               "field 'architecture.decoder_queries': \"film\" is not one of \"positional\", \"latent_film\", "
+               "\"latent_film_tempo\"");
     EXPECT_HAS(parse_error([](json& j) { j["architecture"]["dropout"] = 1.5; }),
                "field 'architecture.dropout'");
     EXPECT_HAS(parse_error([](json& j) { j["text_encoder"]["kind"] = "clip"; }),

@@ -225,7 +225,7 @@ TEST(TemosNet, LatentTempoStartsAsTheFilmDecoderAndRunsTheEncodingAtItsTempo) {
     // A tempo that depends on z: each sample's queries are the encoding at t * r(z), r within
     // 0.5..2; at r = 1.5 frame 2 holds the encoding of position 3.
     tempo->query_tempo->weight.normal_(0.0, 1.0);
-    const auto r = tempo->tempo(z);  // [3, 1]
+    const auto r = torch::exp(tempo->log_tempo(z));  // [3, 1]
     ASSERT_EQ(r.sizes(), (std::vector<int64_t>{3, 1}));
     EXPECT_GT(r.max().item<double>() - r.min().item<double>(), 0.05) << r;
     EXPECT_TRUE((r >= 0.5).all().item<bool>() && (r <= 2.0).all().item<bool>()) << r;

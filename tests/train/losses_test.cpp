@@ -49,12 +49,6 @@ TEST(Losses, LimbWeightCountsTheWristsAndAnklesOnly) {
         EXPECT_NEAR(reconstruction_sum(with_error_at(dim), target, w).item<double>(), kLossOfHalf, 1e-9) << dim;
 }
 
-// The per-clip reconstruction error [B] of decoded features against the batch's.
-torch::Tensor per_clip_error(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& w) {
-    namespace F = torch::nn::functional;
-    return (F::smooth_l1_loss(out, target, F::SmoothL1LossFuncOptions().reduction(torch::kNone)) * w).sum({1, 2});
-}
-
 TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
     net::register_glove_backbone();
     torch::manual_seed(3);
@@ -90,6 +84,10 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
     ASSERT_EQ(shard.more_noise_text.sizes(), (std::vector<int64_t>{4, k - 1, 16}));
     EXPECT_TRUE(make_shard(samples, 0, 1, stats, table, 16, 11).noise_text.equal(shard.noise_text));  // same stream
     const Losses best = compute_losses(*model, shard, o, {});
+    model->train();  // the choice is made without dropout, and the mode is given back
+    EXPECT_TRUE(compute_losses(*model, shard, o, {}).decoded_text.defined());
+    EXPECT_TRUE(model->motiondecoder->is_training());
+    model->eval();
 
     // Each noise alone, as a one-sample shard.
     std::vector<torch::Tensor> errors;
@@ -97,10 +95,10 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
         Shard one = shard;
         one.noise_text = i == 0 ? shard.noise_text : shard.more_noise_text.select(1, i - 1).contiguous();
         one.more_noise_text = torch::Tensor();
-        errors.push_back(per_clip_error(compute_losses(*model, one, o, {}).decoded_text, shard.batch.features, w));
+        errors.push_back(reconstruction_errors(compute_losses(*model, one, o, {}).decoded_text, shard.batch.features, w));
     }
     const auto all = torch::stack(errors, 1);  // [B, K]
-    const auto best_errors = per_clip_error(best.decoded_text, shard.batch.features, w);
+    const auto best_errors = reconstruction_errors(best.decoded_text, shard.batch.features, w);
     EXPECT_TRUE(torch::allclose(best_errors, std::get<0>(all.min(1)), 1e-5, 1e-6)) << all << best_errors;
     // The example is one where the clips' best noises differ, and where best-of-K gains.
     const auto chosen = std::get<1>(all.min(1));
@@ -120,25 +118,28 @@ TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
     arch.decoder_query_film = arch.decoder_query_tempo = true;
     net::TemosNet model(arch);
 
-    Features periodic = make_features(40), still = make_features(30);
+    Features periodic = make_features(60), still = make_features(30);
     std::mt19937_64 rng(1);
-    // Cycle starts 8 frames apart but one gap of 10: the median gap is the cycle.
-    const Sample cyclic = make_sample(&periodic, {1}, 0, rng, {4, 12, 20, 30, 38});
-    EXPECT_EQ(cyclic.cycle_frames, 8.0);
+    // Cycle starts 12 frames apart but one gap of 14: the median gap is the cycle.
+    const Sample cyclic = make_sample(&periodic, {1}, 0, rng, {4, 16, 28, 42, 54});
+    EXPECT_EQ(cyclic.cycle_frames, 12.0);
     EXPECT_EQ(make_sample(&still, {1}, 0, rng).cycle_frames, 0.0);
 
     FeatureStats stats;
     stats.std.fill(1.0f);
     const Shard shard = make_shard({cyclic, make_sample(&still, {2}, 0, rng)}, 0, 1, stats,
                                    torch::randn({4, kGloveDim}), 16, 3);
-    const double target = std::log(kReferenceCycleFrames / 8.0);
-    EXPECT_NEAR(shard.batch.log_tempo[0].item<double>(), target, 1e-6);
+    EXPECT_NEAR(shard.batch.log_cycle_frames[0].item<double>(), std::log(12.0), 1e-6);
+    // Tempo 1 is the period of one of the encoding's channels, 2 pi 10000^(2i / D), near 14 frames.
+    EXPECT_NEAR(tempo_reference_frames(128), 2 * M_PI * std::pow(10000.0, 12.0 / 128), 1e-9);
+    EXPECT_NEAR(tempo_reference_frames(16), 2 * M_PI * std::pow(10000.0, 2.0 / 16), 1e-9);  // 19.9 vs 6.3 or 62.8
+    const double target = std::log(tempo_reference_frames(16) / 12.0);
     EXPECT_EQ(shard.batch.has_cycle[1].item<float>(), 0.0f);
     // At tempo 1 (the zero-initialised start) both paths miss by the whole target, for the
     // periodic clip only; the mean runs over both clips.
     const Losses l = compute_losses(*model, shard, TrainOptions{}, {});
     EXPECT_NEAR(l.tempo.item<double>(), 2 * target * target / 2, 1e-6);
-    // The loss pulls the tempo towards the clip's (here up: 14 / 8 > 1).
+    // The loss pulls the tempo towards the clip's (here up: 19.9 / 12 > 1).
     l.tempo.backward();
     EXPECT_LT(model->motiondecoder->query_tempo->bias.grad().item<double>(), 0.0);
 }

@@ -67,7 +67,8 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     const std::string film = dir + "/film";
     const std::string film_cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --cache " + dir +
                                  "/cache.bin --glove " + glove + " --max-minutes 0.1 --threads 1 --decoder-film";
-    ASSERT_EQ(test::run_command(film_cmd + " --limb-weight 4 --text-samples 3 --init " + out + " --out " + film, &log), 0)
+    ASSERT_EQ(test::run_command(film_cmd + " --limb-weight 4 --text-samples 3 --init " + out + " --out " + film, &log),
+              0)
         << log;
     EXPECT_NE(log.find("wrists' and ankles' reconstruction weighted x4"), std::string::npos) << log;
     EXPECT_NE(log.find("text path trained on the best of 3 samples"), std::string::npos) << log;
@@ -78,6 +79,8 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + film + " --out " + tempo, &log), 0)
         << log;
     EXPECT_NE(log.find("decoder queries modulated by the latent at a tempo it sets"), std::string::npos) << log;
+    EXPECT_EQ(log.find("phase alignment: 0 of"), std::string::npos) << log;  // there are cycles to teach
+    EXPECT_EQ(log.find(" tempo 0.0000)"), std::string::npos) << log;
     EXPECT_EQ(Temos::load(tempo)->config().architecture.decoder_queries, "latent_film_tempo");
     EXPECT_EQ(Temos::load(tempo)->generate("a person walks forward", GenerateOptions{}).motions.size(), 1u);
     EXPECT_EQ(test::run_command(cmd + " --decoder-tempo --out " + dir + "/nofilm", &log), 2) << log;

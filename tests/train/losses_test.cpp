@@ -49,9 +49,9 @@ TEST(Losses, LimbWeightCountsTheWristsAndAnklesOnly) {
         EXPECT_NEAR(reconstruction_sum(with_error_at(dim), target, w).item<double>(), kLossOfHalf, 1e-9) << dim;
 }
 
-TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
+// A tiny GloVe TEMOS (latent 16), as the trainer builds it.
+TemosArch tiny_glove_arch() {
     net::register_glove_backbone();
-    torch::manual_seed(3);
     TemosArch arch;
     arch.latent_dim = 16;
     arch.ff_size = 32;
@@ -59,7 +59,12 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
     arch.num_heads = 2;
     arch.text_kind = "glove";
     arch.text_width = kGloveDim;
-    net::TemosNet model(arch);
+    return arch;
+}
+
+TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
+    torch::manual_seed(3);
+    net::TemosNet model(tiny_glove_arch());
     model->eval();  // no dropout, so that every decoding below is the same function
 
     std::mt19937_64 rng(5);
@@ -107,14 +112,7 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
 }
 
 TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
-    net::register_glove_backbone();
-    TemosArch arch;
-    arch.latent_dim = 16;
-    arch.ff_size = 32;
-    arch.num_layers = 1;
-    arch.num_heads = 2;
-    arch.text_kind = "glove";
-    arch.text_width = kGloveDim;
+    TemosArch arch = tiny_glove_arch();
     arch.decoder_query_film = arch.decoder_query_tempo = true;
     net::TemosNet model(arch);
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "model/bundle.h"
+#include "model/temos_net.h"
 #include "motion/error.h"
 #include "motion/file_io.h"
 #include "train/sentences.h"
@@ -33,8 +34,8 @@ void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
         throw InputError("--init: " + o.init_from + " has layers " + std::to_string(a.num_layers) + ", latent " +
                          std::to_string(a.latent_dim) + ", ff " + std::to_string(a.ff_size) + ", heads " +
                          std::to_string(a.num_heads) + ", unlike the options");
-    const bool has_tempo = a.decoder_queries == "latent_film_tempo";
-    const bool has_film = a.decoder_queries == "latent_film" || has_tempo;
+    const TemosArch bundle_arch = temos_arch_from_config(bundle.config);
+    const bool has_film = bundle_arch.decoder_query_film, has_tempo = bundle_arch.decoder_query_tempo;
     if (!o.arch.query_film && has_film)
         throw InputError("--init: " + o.init_from + " has a latent-modulated decoder: add --decoder-film");
     if (!o.arch.query_tempo && has_tempo)

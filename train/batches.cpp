@@ -22,12 +22,7 @@ Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames
         s.start = std::uniform_int_distribution<int>(0, f->frames - crop_frames)(rng);
         s.frames = crop_frames;
     }
-    if (starts.size() >= 2) {
-        std::vector<int> gaps;
-        for (size_t i = 1; i < starts.size(); ++i) gaps.push_back(starts[i] - starts[i - 1]);
-        std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
-        s.cycle_frames = gaps[gaps.size() / 2];
-    }
+    s.cycle_frames = cycle_length_frames(starts);
     return s;
 }
 

@@ -447,6 +447,14 @@ MotionDataset load_or_build_dataset(const std::string& data, const std::string& 
     return ds;
 }
 
+int cycle_length_frames(std::vector<int> starts) {
+    if (starts.size() < 2) return 0;
+    std::vector<int> gaps;
+    for (size_t i = 1; i < starts.size(); ++i) gaps.push_back(starts[i] - starts[i - 1]);
+    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+    return gaps[gaps.size() / 2];
+}
+
 std::vector<int> cycle_start_frames(const Features& f, const std::string& content) {
     const auto coordinate = [](int joint, int axis) { return local_feature_dim(joint) + axis; };
     std::vector<double> signal(static_cast<size_t>(f.frames));

@@ -85,6 +85,10 @@ std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::ve
 // for the mirrored clip).
 std::vector<int> cycle_start_frames(const Features& features, const std::string& content);
 
+// The cycle length of such starts: the median distance between consecutive ones (frames); 0 for
+// fewer than two starts.
+int cycle_length_frames(std::vector<int> starts);
+
 // The split of one group under the rule above, given its rank within its (dataset, content).
 Split split_for_rank(int rank);
 // The split's ordering key: FNV-1a's xor-then-multiply by the 64-bit FNV prime 1099511628211, but

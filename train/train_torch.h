@@ -39,7 +39,7 @@ struct Sample {
     std::vector<int> word_ids;
     int start = 0;
     int frames = 0;
-    double cycle_frames = 0;  // the median distance of the clip's cycle starts; 0 = not periodic
+    double cycle_frames = 0;  // cycle_length_frames of the clip's cycle starts; 0 = not periodic
 };
 
 // A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it. With

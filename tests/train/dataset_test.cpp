@@ -182,7 +182,7 @@ TEST(Dataset, BandaiOneBuildsAndCaches) {
 TEST(Dataset, CycleStartsOfWalksAreTheStridesWithTheLeftFootAhead) {
     const std::string folder = bandai_folder(1);
     TV_REQUIRE_DATA(folder, "Bandai Namco dataset 1");
-    constexpr int kLeftZ = kFeatLocalJoints + 3 * (kLA - 1) + 2, kRightZ = kFeatLocalJoints + 3 * (kRA - 1) + 2;
+    constexpr int kLeftZ = local_feature_dim(kLA) + 2, kRightZ = local_feature_dim(kRA) + 2;
     const MotionDataset ds = build_dataset({folder});
     int walks = 0;
     for (const auto& c : ds.clips) {
@@ -194,11 +194,8 @@ TEST(Dataset, CycleStartsOfWalksAreTheStridesWithTheLeftFootAhead) {
         // frames, 0.6 to 2.1 s (sad and proud walks are slow, single gaps vary more), and at every
         // start the left ankle leads the right one by 10 cm or more.
         ASSERT_GE(starts.size(), 3u) << c.name;
-        std::vector<int> gaps;
-        for (size_t k = 1; k < starts.size(); ++k) gaps.push_back(starts[k] - starts[k - 1]);
-        std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-        EXPECT_GE(gaps[gaps.size() / 2], 8) << c.name;
-        EXPECT_LE(gaps[gaps.size() / 2], 26) << c.name;
+        EXPECT_GE(cycle_length_frames(starts), 8) << c.name;
+        EXPECT_LE(cycle_length_frames(starts), 26) << c.name;
         for (int t : starts) EXPECT_GT(c.features.at(t, kLeftZ) - c.features.at(t, kRightZ), 100.0f) << c.name << " " << t;
     }
     EXPECT_GT(walks, 10);

@@ -76,13 +76,14 @@ torch::Tensor best_text_noise(net::TemosNetImpl& model, const Shard& shard, cons
     const EvalModeScope eval_mode(*model.motiondecoder);
     const auto sigma = torch::exp(logvar / 2);
     const auto& b = shard.batch;
-    auto best_noise = shard.noise_text.clone();
-    auto best_error = reconstruction_errors(model.motiondecoder->forward(mu + sigma * best_noise, b.valid), b.features,
-                                            dim_weights);
+    const auto error_of = [&](const torch::Tensor& noise) {  // [R]
+        return reconstruction_errors(model.motiondecoder->forward(mu + sigma * noise, b.valid), b.features, dim_weights);
+    };
+    auto best_noise = shard.noise_text;
+    auto best_error = error_of(best_noise);
     for (int64_t k = 0; k < shard.more_noise_text.size(1); ++k) {
         const auto noise = shard.more_noise_text.select(1, k);
-        const auto error = reconstruction_errors(model.motiondecoder->forward(mu + sigma * noise, b.valid),
-                                                 b.features, dim_weights);
+        const auto error = error_of(noise);
         const auto better = error < best_error;  // [R]; ties keep the earlier noise
         best_noise = torch::where(better.unsqueeze(1), noise, best_noise);
         best_error = torch::where(better, error, best_error);

@@ -13,9 +13,10 @@ packages=(
   python3-glad
 )
 if [ "${1:-}" = "--tests" ]; then
-  # GoogleTest; python3-torch for the PyTorch parity tests and the converter; Xvfb for the window
-  # test; xz for the data archives; blender for the real-client tests (clients_blender_test.cpp).
-  packages+=(libgtest-dev googletest python3-torch xvfb xauth xz-utils blender)
+  # GoogleTest; python3-torch for the PyTorch parity tests and the converter; Xvfb and xwininfo
+  # (x11-utils) for the window test; xz for the data archives; blender for the real-client tests
+  # (clients_blender_test.cpp).
+  packages+=(libgtest-dev googletest python3-torch xvfb xauth x11-utils xz-utils blender)
   # Node.js (the Khronos glTF validator, three.js) ships with the machine image; Debian's nodejs
   # is installed only where no node is on PATH, since it conflicts with the image's npm.
   command -v node >/dev/null 2>&1 || packages+=(nodejs npm)

@@ -447,7 +447,7 @@ MotionDataset load_or_build_dataset(const std::string& data, const std::string& 
     return ds;
 }
 
-int cycle_length_frames(std::vector<int> starts) {
+int cycle_length_frames(const std::vector<int>& starts) {
     if (starts.size() < 2) return 0;
     std::vector<int> gaps;
     for (size_t i = 1; i < starts.size(); ++i) gaps.push_back(starts[i] - starts[i - 1]);

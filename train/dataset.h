@@ -87,7 +87,7 @@ std::vector<int> cycle_start_frames(const Features& features, const std::string&
 
 // The cycle length of such starts: the median distance between consecutive ones (frames); 0 for
 // fewer than two starts.
-int cycle_length_frames(std::vector<int> starts);
+int cycle_length_frames(const std::vector<int>& starts);
 
 // The split of one group under the rule above, given its rank within its (dataset, content).
 Split split_for_rank(int rank);

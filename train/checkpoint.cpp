@@ -74,17 +74,12 @@ SafeTensorsWriter weights_writer(net::TemosNetImpl& model, bool float16) {
 
 namespace {
 
-// The window's latent map and example list (one training phrasing per action, in the normal style)
-// and its marking of words training never used.
+// The window's latent map and example list (each action's reference sentence) and its marking of
+// words training never used (held-out words included: training never sees them).
 TextsConfig training_texts() {
     TextsConfig t;
-    const std::vector<std::string>& styles = known_styles();
-    const std::string style = std::find(styles.begin(), styles.end(), "normal") != styles.end() ? "normal" : styles.front();
-    for (const std::string& content : known_contents()) {
-        const std::vector<std::string> s = all_sentences(content, style, PhrasingSet::kTrain);
-        if (!s.empty()) t.reference_sentences.push_back(s.front());
-    }
-    t.training_words = sentence_vocabulary();
+    for (const std::string& content : known_contents()) t.reference_sentences.push_back(reference_sentence(content));
+    t.training_words = sentence_vocabulary({PhrasingSet::kTrain});
     return t;
 }
 

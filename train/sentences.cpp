@@ -22,49 +22,81 @@ struct Phrasings {
 const std::map<std::string, Phrasings>& content_table() {
     static const std::map<std::string, Phrasings> table = [] {
         std::map<std::string, Phrasings> t;
+        // Training phrasings vary the verb form ("walks", "is walking") and share the direction words
+        // between contents ("straight ahead" is said of walks, runs and sprints), so that the text
+        // encoder has to read the verb. The held-out phrasings each keep a word no training phrasing
+        // uses (tested), so they still measure generalisation to new words.
         t["walk"] = {{"walks forward", "is walking forward", "walks straight ahead", "takes a few steps forward",
-                      "walks forwards"},
+                      "walks forwards", "walks", "is walking", "walks ahead", "walks in a straight line",
+                      "walks a few steps", "goes for a short walk", "steps forward"},
                      {"strolls ahead", "moves forward on foot"}};
-        t["walk-back"] = {{"walks backwards", "is walking backward", "steps backwards", "walks back"},
+        t["walk-back"] = {{"walks backwards", "is walking backward", "steps backwards", "walks back",
+                           "walks backward", "is walking backwards", "takes a few steps back", "steps back",
+                           "walks in reverse", "backs up"},
                           {"moves backward step by step", "retreats without turning around"}};
         t["walk-left"] = {{"walks to the left", "walks sideways to the left", "steps sideways to the left",
-                           "is walking toward the left"},
+                           "is walking toward the left", "walks left", "steps to the left",
+                           "is walking to the left", "walks sideways toward the left", "takes steps to the left",
+                           "shuffles sideways to the left"},
                           {"moves sideways in the left direction", "sidesteps left"}};
         t["walk-turn-left"] = {{"walks and turns left", "walks forward and turns to the left",
-                                "turns left while walking", "walks in a curve to the left"},
+                                "turns left while walking", "walks in a curve to the left",
+                                "walks and turns to the left", "is walking and turning left",
+                                "curves to the left while walking", "walks around a corner to the left",
+                                "walks and veers left"},
                                {"makes a left turn as they walk", "walks then changes direction to the left"}};
-        t["run"] = {{"runs forward", "is running", "jogs forward", "runs ahead"},
+        t["run"] = {{"runs forward", "is running", "jogs forward", "runs ahead", "runs", "runs straight ahead",
+                     "is running forward", "jogs", "runs in a straight line", "goes for a run", "jogs ahead",
+                     "runs forwards"},
                     {"is jogging straight ahead", "goes forward at a running pace"}};
-        t["dash"] = {{"sprints forward", "dashes forward", "runs very fast", "sprints"},
+        t["dash"] = {{"sprints forward", "dashes forward", "runs very fast", "sprints", "is sprinting",
+                      "sprints ahead", "dashes ahead", "sprints straight ahead", "runs quickly forward",
+                      "is dashing forward"},
                      {"races ahead at full speed", "rushes forward as fast as possible"}};
-        t["bow"] = {{"bows", "bows politely", "takes a bow", "bends forward in a bow"},
+        t["bow"] = {{"bows", "bows politely", "takes a bow", "bends forward in a bow", "is bowing", "bows down",
+                     "bows forward", "gives a bow", "bows to someone"},
                     {"makes a respectful bow", "greets with a deep bow"}};
-        t["bye"] = {{"waves goodbye", "says goodbye with a wave of the hand", "waves a hand to say bye"},
+        t["bye"] = {{"waves goodbye", "says goodbye with a wave of the hand", "waves a hand to say bye",
+                     "waves bye", "is waving goodbye", "says bye with a hand", "waves a hand goodbye"},
                     {"bids farewell with a hand wave"}};
-        t["byebye"] = {{"waves goodbye repeatedly", "waves bye bye with big movements", "keeps waving goodbye"},
+        t["byebye"] = {{"waves goodbye repeatedly", "waves bye bye with big movements", "keeps waving goodbye",
+                        "waves bye bye", "is waving goodbye over and over", "waves goodbye many times"},
                        {"waves farewell again and again"}};
         t["guide"] = {{"shows the way with an arm gesture", "guides someone with the hand",
-                       "points the way with an open hand"},
+                       "points the way with an open hand", "shows someone the way", "guides someone",
+                       "gestures the way with the arm"},
                       {"directs somebody with a sweep of the arm"}};
-        t["call"] = {{"calls someone over", "beckons someone to come closer", "calls out and waves someone over"},
+        t["call"] = {{"calls someone over", "beckons someone to come closer", "calls out and waves someone over",
+                      "calls to someone", "waves someone closer", "gestures someone to come over"},
                      {"summons somebody with a hand gesture"}};
-        t["respond"] = {{"responds to someone", "answers someone with a gesture", "replies with a gesture"},
+        t["respond"] = {{"responds to someone", "answers someone with a gesture", "replies with a gesture",
+                         "gestures in reply", "responds with a gesture"},
                         {"reacts to a question"}};
-        t["punch"] = {{"punches", "throws a punch", "punches forward", "punches with the fist"},
+        t["punch"] = {{"punches", "throws a punch", "punches forward", "punches with the fist", "is punching",
+                       "does a punch", "punches straight ahead"},
                       {"strikes with a fist", "hits forward with a jab"}};
-        t["kick"] = {{"kicks", "kicks forward", "kicks with one leg", "does a kick"},
+        t["kick"] = {{"kicks", "kicks forward", "kicks with one leg", "does a kick", "is kicking",
+                      "kicks out with a leg", "does a forward kick"},
                      {"strikes with the foot", "delivers a kick"}};
-        t["slash"] = {{"slashes with a sword", "swings a sword", "slashes"},
+        t["slash"] = {{"slashes with a sword", "swings a sword", "slashes", "is slashing with a sword",
+                       "swings a sword down", "attacks with a sword"},
                       {"cuts with a blade", "strikes with a katana"}};
-        t["dance-short"] = {{"dances", "is dancing", "does a short dance"},
+        t["dance-short"] = {{"dances", "is dancing", "does a short dance", "dances a little", "does a little dance",
+                             "is dancing a bit"},
                             {"performs a brief dance routine"}};
-        t["wave-both-hands"] = {{"waves both hands", "waves with both hands", "waves both arms"},
+        t["wave-both-hands"] = {{"waves both hands", "waves with both hands", "waves both arms",
+                                 "is waving both hands", "waves with both arms", "waves both hands above the head"},
                                 {"greets with both hands waving", "shakes both hands in the air"}};
-        t["wave-left-hand"] = {{"waves the left hand", "waves with the left hand", "waves using the left arm"},
+        t["wave-left-hand"] = {{"waves the left hand", "waves with the left hand", "waves using the left arm",
+                                "is waving the left hand", "waves the left arm", "waves the left hand back and forth"},
                                {"greets with the left hand", "signals with the left hand"}};
-        t["raise-up-both-hands"] = {{"raises both hands", "raises both arms up", "lifts both hands up"},
+        t["raise-up-both-hands"] = {{"raises both hands", "raises both arms up", "lifts both hands up",
+                                     "is raising both hands", "raises both hands up", "lifts both arms",
+                                     "raises both arms above the head"},
                                     {"puts both hands up in the air", "holds both arms overhead"}};
-        t["raise-up-left-hand"] = {{"raises the left hand", "lifts the left arm up", "raises the left arm"},
+        t["raise-up-left-hand"] = {{"raises the left hand", "lifts the left arm up", "raises the left arm",
+                                    "is raising the left hand", "lifts the left hand", "raises the left hand up",
+                                    "lifts the left arm above the head"},
                                    {"puts the left hand up in the air", "holds the left arm overhead"}};
         // Right-side contents: the left ones mirrored.
         for (const char* left : {"walk-left", "walk-turn-left", "wave-left-hand", "raise-up-left-hand"}) {
@@ -266,14 +298,18 @@ std::vector<std::string> all_sentences(const std::string& content, const std::st
     return {out.begin(), out.end()};
 }
 
-std::vector<std::string> sentence_vocabulary() {
+std::vector<std::string> sentence_vocabulary(const std::vector<PhrasingSet>& sets) {
     std::set<std::string> words;
     for (const auto& c : known_contents())
         for (const auto& s : known_styles())
-            for (PhrasingSet set : {PhrasingSet::kTrain, PhrasingSet::kHeldOut})
+            for (PhrasingSet set : sets)
                 for (const auto& sentence : all_sentences(c, s, set))
                     for (auto& w : split_words(sentence)) words.insert(w);
     return {words.begin(), words.end()};
+}
+
+std::string reference_sentence(const std::string& content) {
+    return compose("a person", content_phrasings(content).train.front(), "");
 }
 
 std::vector<int> drop_words(const std::vector<int>& ids, double p, std::mt19937_64& rng) {

@@ -52,9 +52,14 @@ std::string random_sentence(const std::string& content, const std::string& style
 // collecting vocabulary).
 std::vector<std::string> all_sentences(const std::string& content, const std::string& style, PhrasingSet set);
 
-// Every distinct word (lower case, as tv::split_words of model/glove.h would produce) that any sentence of either
-// set can contain, sorted. The GloVe vocabulary builder keeps all of them.
-std::vector<std::string> sentence_vocabulary();
+// Every distinct word (lower case, as tv::split_words of model/glove.h would produce) that any sentence of the
+// given sets can contain, sorted. The GloVe vocabulary builder keeps the words of both sets; the window
+// marks words outside the training set's.
+std::vector<std::string> sentence_vocabulary(const std::vector<PhrasingSet>& sets);
+
+// The sentence that names a content in the window's latent map and example list: "a person " and its
+// first training phrasing ("a person walks forward").
+std::string reference_sentence(const std::string& content);
 
 // Word dropout for training (TrainOptions::word_dropout): each word id is dropped with probability p;
 // the kept ones stay in order, and one random word survives when all would be dropped.

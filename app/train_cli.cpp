@@ -39,6 +39,8 @@ const char* kTrainUsage =
     "  --word-dropout P    drop each word of a training sentence with probability P, keeping at least\n"
     "                      one (default 0, as the paper; the default model used 0.1 in its last phase)\n"
     "  --min-clips-per-content N   repeat the clips of rare contents up to N per epoch (default 0)\n"
+    "  --repeat-contents PREFIX=N[,...]  clips whose content starts with PREFIX appear N times per\n"
+    "                      epoch (e.g. wave=3 for the three hand waves; default none)\n"
     "  --text-weight W     weight of the text path's reconstruction loss (default 1, the paper's)\n"
     "  --kl-weight W       weight of each of the four KL terms (default 1e-5, the paper's)\n"
     "  --mirror P          mirror each training clip left/right with probability P (default 0.5)\n"
@@ -116,6 +118,17 @@ std::vector<std::string> split_list(const std::string& text, const std::string& 
         if (comma == std::string::npos) return items;
         start = comma + 1;
     }
+}
+
+// "wave=3" -> {"wave", 3}; anything else is an error naming the flag.
+ContentRepeat content_repeat(const std::string& item) {
+    const size_t eq = item.find('=');
+    const std::string times = eq == std::string::npos ? "" : item.substr(eq + 1);
+    char* end = nullptr;
+    const long n = std::strtol(times.c_str(), &end, 10);
+    if (eq == 0 || times.empty() || *end != '\0' || n < 1 || n > 100)
+        throw InputError("--repeat-contents: expected PREFIX=N with N in 1..100, got '" + item + "'");
+    return {item.substr(0, eq), static_cast<int>(n)};
 }
 
 struct FlagReader {
@@ -330,6 +343,8 @@ int run_train(const std::vector<std::string>& args) {
             o.word_dropout = r.real(a, 0.0, 0.9);
         } else if (a == "--min-clips-per-content") {
             o.min_clips_per_content = static_cast<int>(r.integer(a, 0, 100000));
+        } else if (a == "--repeat-contents") {
+            for (const std::string& item : split_list(r.value(a), a)) o.repeat_contents.push_back(content_repeat(item));
         } else if (a == "--text-weight") {
             o.text_rec_weight = r.real(a, 0.0, 1000.0);
         } else if (a == "--kl-weight") {

@@ -193,6 +193,18 @@ std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::ve
     return out;
 }
 
+std::vector<int> repeat_contents(const MotionDataset& ds, const std::vector<int>& clips,
+                                 const std::vector<ContentRepeat>& repeats) {
+    std::vector<int> out = clips;
+    for (int i : clips) {
+        int times = 1;
+        for (const auto& r : repeats)
+            if (ds.clips[i].content.rfind(r.prefix, 0) == 0) times = std::max(times, r.times);
+        for (int k = 1; k < times; ++k) out.push_back(i);
+    }
+    return out;
+}
+
 long long MotionDataset::total_frames(Split split) const {
     long long n = 0;
     for (const auto& c : clips)

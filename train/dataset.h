@@ -73,6 +73,20 @@ struct MotionDataset {
 std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::vector<int>& clips, int min_per_content,
                                           std::mt19937_64& rng);
 
+// Clips whose content label starts with `prefix` ("wave" for the three hand waves) appear `times`
+// times per epoch (--repeat-contents).
+struct ContentRepeat {
+    std::string prefix;
+    int times = 1;
+};
+
+// `clips` with the clips of each repeated content listed `times` times in all (a clip matching
+// several prefixes takes the largest); order: the input, then the extra copies. Not in the paper:
+// a content the model neglects (a hand that waves is a few dims of one arm) gets a larger share of
+// the batches without dropping other clips.
+std::vector<int> repeat_contents(const MotionDataset& ds, const std::vector<int>& clips,
+                                 const std::vector<ContentRepeat>& repeats);
+
 // Frames where a periodic motion is at the same point of its cycle, in the body's heading frame:
 //   walks (every direction and turn), runs, dashes: where the left foot is furthest ahead of the
 //     right one, the local maxima of (left ankle z' - right ankle z'), when its range exceeds 300

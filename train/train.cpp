@@ -107,6 +107,10 @@ void check_options(const TrainOptions& o) {
     if (!(o.kl_weight >= 0 && o.kl_weight <= 1000)) throw InputError("--kl-weight: expected 0..1000");
     if (!(o.word_dropout >= 0 && o.word_dropout < 1)) throw InputError("--word-dropout: expected 0 <= P < 1");
     if (o.min_clips_per_content < 0) throw InputError("--min-clips-per-content: expected >= 0");
+    for (const auto& r : o.repeat_contents)
+        if (r.prefix.empty() || r.times < 1 || r.times > 100)
+            throw InputError("--repeat-contents: expected PREFIX=N with N in 1..100, got '" + r.prefix + "=" +
+                             std::to_string(r.times) + "'");
     if (o.warmup_steps < 0) throw InputError("--warmup-steps: expected >= 0");
     if (o.lr_decay_epochs < 0) throw InputError("--lr-decay-epochs: expected >= 0");
     if (!(o.lr_min >= 0 && o.lr_min <= o.lr)) throw InputError("--lr-min: expected 0 <= lr-min <= --lr");
@@ -218,6 +222,13 @@ TrainingData load_training_data(const TrainOptions& o, const Logger& log) {
         log("phase alignment: " + std::to_string(aligned) + " of " + std::to_string(d.train_clips.size()) +
             " training clips walk, run or wave; they start at one point of their cycle");
     }
+    for (const auto& r : o.repeat_contents) {
+        const size_t n = std::count_if(d.train_clips.begin(), d.train_clips.end(),
+                                       [&](int i) { return ds.clips[i].content.rfind(r.prefix, 0) == 0; });
+        if (n == 0) throw InputError("--repeat-contents: no training clip's content starts with '" + r.prefix + "'");
+        log("repeat: " + std::to_string(n) + " training clips of '" + r.prefix + "*' appear " +
+            std::to_string(r.times) + " times per epoch");
+    }
     std::ostringstream s;
     s << "dataset: " << ds.clips.size() << " clips; train " << d.train_clips.size() << " ("
       << frames_of(ds, d.train_clips) << " frames), val " << d.val_clips.size() << " (" << frames_of(ds, d.val_clips)
@@ -229,6 +240,12 @@ TrainingData load_training_data(const TrainOptions& o, const Logger& log) {
     return d;
 }
 
+// The clips one epoch visits: --repeat-contents, then the rare contents' repeats.
+std::vector<int> epoch_clip_list(const TrainingData& d, const TrainOptions& o, std::mt19937_64& rng) {
+    return oversample_rare_contents(d.ds, repeat_contents(d.ds, d.train_clips, o.repeat_contents),
+                                    o.min_clips_per_content, rng);
+}
+
 // FNV-1a over strings, to compare clip lists and vocabularies between ranks in a few bytes.
 std::string fingerprint(const std::vector<std::string>& items) {
     uint64_t h = 1469598103934665603ULL;
@@ -237,6 +254,12 @@ std::string fingerprint(const std::vector<std::string>& items) {
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
     return buf;
+}
+
+std::string repeat_list(const std::vector<ContentRepeat>& repeats) {
+    std::string out;
+    for (const auto& r : repeats) out += (out.empty() ? "" : ",") + r.prefix + "=" + std::to_string(r.times);
+    return out;
 }
 
 // What every rank of a run must agree on, keyed by the flag a user would fix. Threads, time
@@ -251,6 +274,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--seed", o.seed},
             {"--epochs", o.epochs}, {"--text-weight", o.text_rec_weight}, {"--kl-weight", o.kl_weight},
             {"--word-dropout", o.word_dropout}, {"--min-clips-per-content", o.min_clips_per_content},
+            {"--repeat-contents", repeat_list(o.repeat_contents)},
             {"--warmup-steps", o.warmup_steps}, {"--lr-decay-epochs", o.lr_decay_epochs}, {"--lr-min", o.lr_min},
             {"--velocity-weight", o.velocity_weight}, {"--limb-weight", o.limb_weight},
             {"--text-samples", o.text_samples},
@@ -509,8 +533,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     const bool tty = isatty(2);
     const double budget = o.max_minutes > 0 ? o.max_minutes * 60.0 : 1e300;
     std::mt19937_64 size_rng(0);  // any generator: the oversampled length does not depend on it
-    const size_t epoch_clips =
-        oversample_rare_contents(d.ds, d.train_clips, o.min_clips_per_content, size_rng).size();
+    const size_t epoch_clips = epoch_clip_list(d, o, size_rng).size();
     const int batches_per_epoch = static_cast<int>((epoch_clips + global_batch - 1) / global_batch);
     TrainResult result;
     result.parameters = n_params;
@@ -543,8 +566,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     for (int epoch = start.epoch + 1; epoch <= o.epochs && !result.stopped_by_time; ++epoch) {
         model->train();
         std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<uint64_t>(epoch));
-        const auto batches = epoch_batches(oversample_rare_contents(d.ds, d.train_clips, o.min_clips_per_content, rng),
-                                           d.ds, global_batch, rng);
+        const auto batches = epoch_batches(epoch_clip_list(d, o, rng), d.ds, global_batch, rng);
         LossSums sums;
         int nb = 0;
         for (const auto& clips : batches) {

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "train/dataset.h"
 #include "train/distributed.h"
 
 namespace tv {
@@ -76,6 +77,9 @@ struct TrainOptions {
     // Not in the paper: each epoch repeats the clips of rare contents up to this many per content
     // (tv::oversample_rare_contents); 0 = every clip once per epoch.
     int min_clips_per_content = 0;
+    // Not in the paper: clips of these contents appear several times per epoch
+    // (tv::repeat_contents; --repeat-contents wave=3), before the rare-content repeats above.
+    std::vector<ContentRepeat> repeat_contents;
     // Not in the paper, for a CPU budget of a few thousand steps instead of the paper's ~100k: the
     // learning rate rises linearly from 0 over the first `warmup_steps` steps and, when
     // lr_decay_epochs > 0, then follows a cosine from `lr` down to `lr_min` over that many epochs

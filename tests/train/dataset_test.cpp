@@ -75,6 +75,21 @@ TEST(Dataset, OversamplingRaisesRareContentsOnly) {
     EXPECT_EQ(oversample_rare_contents(ds, all, 20, other).size(), out.size());  // length independent of the rng
 }
 
+TEST(Dataset, RepeatContentsListsMatchingClipsSeveralTimes) {
+    MotionDataset ds;
+    for (const char* content : {"wave-left-hand", "walk", "wave-both-hands", "walk-back", "bow"}) {
+        DatasetClip c;
+        c.content = content;
+        ds.clips.push_back(c);
+    }
+    const std::vector<int> all = {0, 1, 2, 3, 4};
+    EXPECT_EQ(repeat_contents(ds, all, {}), all);
+    EXPECT_EQ(repeat_contents(ds, all, {{"wave", 3}}), (std::vector<int>{0, 1, 2, 3, 4, 0, 0, 2, 2}));
+    // "walk" is a prefix of "walk-back" too; a clip matching two prefixes takes the larger count.
+    EXPECT_EQ(repeat_contents(ds, all, {{"walk", 2}, {"walk-back", 3}}), (std::vector<int>{0, 1, 2, 3, 4, 1, 3, 3}));
+    EXPECT_EQ(repeat_contents(ds, {4, 1}, {{"bow", 1}}), (std::vector<int>{4, 1}));
+}
+
 TEST(Dataset, ParseSplitNamesTheFlag) {
     EXPECT_EQ(parse_split("val"), Split::kVal);
     try {

@@ -29,8 +29,10 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     const std::string out = dir + "/bundle";
     std::string log;
     const std::string cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --out " + out +
-                            " --cache " + dir + "/cache.bin --glove " + glove + " --max-minutes 1.0 --threads 1";
+                            " --cache " + dir + "/cache.bin --glove " + glove + " --max-minutes 1.0 --threads 1" +
+                            " --repeat-contents bow=2";
     ASSERT_EQ(test::run_command(cmd, &log), 0) << log;
+    EXPECT_NE(log.find("training clips of 'bow*' appear 2 times per epoch"), std::string::npos) << log;
     EXPECT_NE(log.find("it/s"), std::string::npos) << log;   // progress lines
     EXPECT_NE(log.find("val loss"), std::string::npos) << log;
 
@@ -118,6 +120,10 @@ TEST(TrainSmoke, BadFlagsExitWithTwo) {
     EXPECT_NE(log.find("--limb-weight"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --text-samples 0", &log), 2) << log;
     EXPECT_NE(log.find("--text-samples"), std::string::npos) << log;
+    for (const char* bad : {"wave", "wave=", "=3", "wave=x", "wave=0", "wave=2,"}) {
+        EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --repeat-contents " + bad, &log), 2) << bad;
+        EXPECT_NE(log.find("--repeat-contents"), std::string::npos) << log;
+    }
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " eval --data /nonexistent --model /tmp", &log), 2) << log;
 }
 

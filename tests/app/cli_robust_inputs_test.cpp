@@ -7,6 +7,7 @@
 // with a word twice or a size other than config.json says (refused), a 250-byte output name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "motion/file_io.h"
@@ -113,7 +114,9 @@ TEST_F(CliRobustInputs, VocabularyChecksNameTheFileAndField) {
     EXPECT_EQ(run_cli(generate, &log), 2) << log;
     EXPECT_NE(log.find("glove_vocab.txt:2: word '" + first_word + "' again (first on line 1)"), std::string::npos) << log;
     write_file_atomically(copy + "/glove_vocab.txt", vocab);
-    write_file_atomically(copy + "/config.json", replace_all(read_file(model + "/config.json"), "\"vocab_size\": 30030", "\"vocab_size\": 30000"));
+    const std::string words = std::to_string(std::count(vocab.begin(), vocab.end(), '\n'));  // one per line
+    write_file_atomically(copy + "/config.json", replace_all(read_file(model + "/config.json"),
+                                                             "\"vocab_size\": " + words, "\"vocab_size\": 30000"));
     EXPECT_EQ(run_cli(generate, &log), 2) << log;
     EXPECT_NE(log.find("config.json: text_encoder.glove.vocab_size is 30000, but"), std::string::npos) << log;
 }

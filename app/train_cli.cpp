@@ -1,6 +1,7 @@
 // train_cli.cpp: `temos-viz train ...` and `temos-viz eval ...`, thin front ends over train/train.h and
 // train/eval.h. Each parses its own flags (they are not part of the main CLI's CliParams).
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -40,7 +41,8 @@ const char* kTrainUsage =
     "                      one (default 0, as the paper; the default model used 0.1 in its last phase)\n"
     "  --min-clips-per-content N   repeat the clips of rare contents up to N per epoch (default 0)\n"
     "  --repeat-contents PREFIX=N[,...]  clips whose content starts with PREFIX appear N times per\n"
-    "                      epoch (e.g. wave=3 for the three hand waves; default none)\n"
+    "                      epoch (e.g. wave=3 for the three hand waves; the flag adds to earlier ones;\n"
+    "                      default none)\n"
     "  --text-weight W     weight of the text path's reconstruction loss (default 1, the paper's)\n"
     "  --kl-weight W       weight of each of the four KL terms (default 1e-5, the paper's)\n"
     "  --mirror P          mirror each training clip left/right with probability P (default 0.5)\n"
@@ -126,8 +128,10 @@ ContentRepeat content_repeat(const std::string& item) {
     const std::string times = eq == std::string::npos ? "" : item.substr(eq + 1);
     char* end = nullptr;
     const long n = std::strtol(times.c_str(), &end, 10);
-    if (eq == 0 || times.empty() || *end != '\0' || n < 1 || n > 100)
-        throw InputError("--repeat-contents: expected PREFIX=N with N in 1..100, got '" + item + "'");
+    const bool digits = !times.empty() && std::isdigit(static_cast<unsigned char>(times[0]));
+    if (eq == 0 || !digits || *end != '\0' || n < 1 || n > kMaxContentRepeat)
+        throw InputError("--repeat-contents: expected PREFIX=N with N in 1.." + std::to_string(kMaxContentRepeat) +
+                         ", got '" + item + "'");
     return {item.substr(0, eq), static_cast<int>(n)};
 }
 

@@ -73,8 +73,10 @@ struct MotionDataset {
 std::vector<int> oversample_rare_contents(const MotionDataset& ds, const std::vector<int>& clips, int min_per_content,
                                           std::mt19937_64& rng);
 
-// Clips whose content label starts with `prefix` ("wave" for the three hand waves) appear `times`
-// times per epoch (--repeat-contents).
+// Clips whose content label starts with `prefix` ("wave" for the three hand waves; "bye" also takes
+// "byebye") appear `times` times per epoch (--repeat-contents). Contents below
+// --min-clips-per-content are topped up to that count anyway, so a repeat changes them only above it.
+constexpr int kMaxContentRepeat = 100;
 struct ContentRepeat {
     std::string prefix;
     int times = 1;

@@ -23,11 +23,12 @@ const std::map<std::string, Phrasings>& content_table() {
     static const std::map<std::string, Phrasings> table = [] {
         std::map<std::string, Phrasings> t;
         // Training phrasings vary the verb form ("walks", "is walking") and share the direction words
-        // between contents ("straight ahead" is said of walks, runs and sprints), so that the text
-        // encoder has to read the verb. The held-out phrasings each keep a word no training phrasing
-        // uses (tested), so they still measure generalisation to new words.
+        // between contents ("straight ahead" is said of walks, sprints and punches), so that the text
+        // encoder has to read the verb. Each held-out verb phrase keeps a word no training sentence
+        // uses (tested), and none is a training phrase with one word swapped ("walks ahead" is not
+        // trained, as "strolls ahead" is held out), so they still measure generalisation to new words.
         t["walk"] = {{"walks forward", "is walking forward", "walks straight ahead", "takes a few steps forward",
-                      "walks forwards", "walks", "is walking", "walks ahead", "walks in a straight line",
+                      "walks forwards", "walks", "is walking", "walks in a straight line",
                       "walks a few steps", "goes for a short walk", "steps forward"},
                      {"strolls ahead", "moves forward on foot"}};
         t["walk-back"] = {{"walks backwards", "is walking backward", "steps backwards", "walks back",
@@ -35,7 +36,7 @@ const std::map<std::string, Phrasings>& content_table() {
                            "walks in reverse", "backs up"},
                           {"moves backward step by step", "retreats without turning around"}};
         t["walk-left"] = {{"walks to the left", "walks sideways to the left", "steps sideways to the left",
-                           "is walking toward the left", "walks left", "steps to the left",
+                           "is walking toward the left", "steps to the left",
                            "is walking to the left", "walks sideways toward the left", "takes steps to the left",
                            "shuffles sideways to the left"},
                           {"moves sideways in the left direction", "sidesteps left"}};
@@ -45,9 +46,8 @@ const std::map<std::string, Phrasings>& content_table() {
                                 "curves to the left while walking", "walks around a corner to the left",
                                 "walks and veers left"},
                                {"makes a left turn as they walk", "walks then changes direction to the left"}};
-        t["run"] = {{"runs forward", "is running", "jogs forward", "runs ahead", "runs", "runs straight ahead",
-                     "is running forward", "jogs", "runs in a straight line", "goes for a run", "jogs ahead",
-                     "runs forwards"},
+        t["run"] = {{"runs forward", "is running", "jogs forward", "runs ahead", "runs", "is running forward",
+                     "jogs", "runs in a straight line", "goes for a run", "jogs ahead", "runs forwards"},
                     {"is jogging straight ahead", "goes forward at a running pace"}};
         t["dash"] = {{"sprints forward", "dashes forward", "runs very fast", "sprints", "is sprinting",
                       "sprints ahead", "dashes ahead", "sprints straight ahead", "runs quickly forward",
@@ -306,6 +306,11 @@ std::vector<std::string> sentence_vocabulary(const std::vector<PhrasingSet>& set
                 for (const auto& sentence : all_sentences(c, s, set))
                     for (auto& w : split_words(sentence)) words.insert(w);
     return {words.begin(), words.end()};
+}
+
+const std::vector<std::string>& verb_phrases(const std::string& content, PhrasingSet set) {
+    const Phrasings& c = content_phrasings(content);
+    return set == PhrasingSet::kTrain ? c.train : c.held_out;
 }
 
 std::string reference_sentence(const std::string& content) {

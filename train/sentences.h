@@ -57,6 +57,9 @@ std::vector<std::string> all_sentences(const std::string& content, const std::st
 // marks words outside the training set's.
 std::vector<std::string> sentence_vocabulary(const std::vector<PhrasingSet>& sets);
 
+// The verb phrases of a content ("walks forward", ...) in one set, in table order.
+const std::vector<std::string>& verb_phrases(const std::string& content, PhrasingSet set);
+
 // The sentence that names a content in the window's latent map and example list: "a person " and its
 // first training phrasing ("a person walks forward").
 std::string reference_sentence(const std::string& content);

@@ -108,9 +108,9 @@ void check_options(const TrainOptions& o) {
     if (!(o.word_dropout >= 0 && o.word_dropout < 1)) throw InputError("--word-dropout: expected 0 <= P < 1");
     if (o.min_clips_per_content < 0) throw InputError("--min-clips-per-content: expected >= 0");
     for (const auto& r : o.repeat_contents)
-        if (r.prefix.empty() || r.times < 1 || r.times > 100)
-            throw InputError("--repeat-contents: expected PREFIX=N with N in 1..100, got '" + r.prefix + "=" +
-                             std::to_string(r.times) + "'");
+        if (r.prefix.empty() || r.times < 1 || r.times > kMaxContentRepeat)
+            throw InputError("--repeat-contents: expected PREFIX=N with N in 1.." + std::to_string(kMaxContentRepeat) +
+                             ", got '" + r.prefix + "=" + std::to_string(r.times) + "'");
     if (o.warmup_steps < 0) throw InputError("--warmup-steps: expected >= 0");
     if (o.lr_decay_epochs < 0) throw InputError("--lr-decay-epochs: expected >= 0");
     if (!(o.lr_min >= 0 && o.lr_min <= o.lr)) throw InputError("--lr-min: expected 0 <= lr-min <= --lr");
@@ -227,7 +227,7 @@ TrainingData load_training_data(const TrainOptions& o, const Logger& log) {
                                        [&](int i) { return ds.clips[i].content.rfind(r.prefix, 0) == 0; });
         if (n == 0) throw InputError("--repeat-contents: no training clip's content starts with '" + r.prefix + "'");
         log("repeat: " + std::to_string(n) + " training clips of '" + r.prefix + "*' appear " +
-            std::to_string(r.times) + " times per epoch");
+            std::to_string(r.times) + (r.times == 1 ? " time" : " times") + " per epoch");
     }
     std::ostringstream s;
     s << "dataset: " << ds.clips.size() << " clips; train " << d.train_clips.size() << " ("

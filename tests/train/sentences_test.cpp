@@ -115,12 +115,14 @@ TEST(Sentences, VocabularyIsLowerCaseWords) {
     EXPECT_FALSE(std::binary_search(train.begin(), train.end(), "strolls"));
 }
 
-// A held-out phrasing made only of training words would measure recombination, not new words: each
-// one keeps at least one word that no training sentence of any content or style contains.
-TEST(Sentences, EveryHeldOutPhrasingHasAWordTrainingNeverUses) {
+// A held-out verb phrase made only of training words would measure recombination, not new words:
+// each one keeps at least one word that no training sentence of any content or style contains. (The
+// verb phrase alone: held-out sentences also have held-out subjects, new words in every one.)
+TEST(Sentences, EveryHeldOutVerbPhraseHasAWordTrainingNeverUses) {
     const auto train = sentence_vocabulary({PhrasingSet::kTrain});
+    EXPECT_TRUE(std::binary_search(train.begin(), train.end(), "walks"));
     for (const auto& c : known_contents())
-        for (const auto& sentence : all_sentences(c, "normal", PhrasingSet::kHeldOut)) {
+        for (const auto& sentence : verb_phrases(c, PhrasingSet::kHeldOut)) {
             const auto words = split_words(sentence);
             const bool has_new_word = std::any_of(words.begin(), words.end(), [&](const std::string& w) {
                 return !std::binary_search(train.begin(), train.end(), w);
@@ -131,6 +133,8 @@ TEST(Sentences, EveryHeldOutPhrasingHasAWordTrainingNeverUses) {
 
 TEST(Sentences, ReferenceSentenceIsTheFirstTrainingPhrasing) {
     EXPECT_EQ(reference_sentence("walk"), "a person walks forward");
+    EXPECT_EQ(verb_phrases("walk", PhrasingSet::kTrain).front(), "walks forward");
+    EXPECT_EQ(verb_phrases("walk", PhrasingSet::kHeldOut).front(), "strolls ahead");
     EXPECT_EQ(reference_sentence("walk-turn-right"), "a person walks and turns right");
     for (const auto& c : known_contents()) {
         const auto all = all_sentences(c, "normal", PhrasingSet::kTrain);

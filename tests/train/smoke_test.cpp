@@ -33,6 +33,15 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
                             " --repeat-contents bow=2";
     ASSERT_EQ(test::run_command(cmd, &log), 0) << log;
     EXPECT_NE(log.find("training clips of 'bow*' appear 2 times per epoch"), std::string::npos) << log;
+    // A prefix that no training clip has is refused once the data is read, before anything is written.
+    const std::string none = dir + "/none";
+    EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --out " + none +
+                                    " --cache " + dir + "/cache.bin --glove " + glove + " --repeat-contents moonwalk=2",
+                                &log),
+              2)
+        << log;
+    EXPECT_NE(log.find("--repeat-contents: no training clip's content starts with 'moonwalk'"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(none)) << log;
     EXPECT_NE(log.find("it/s"), std::string::npos) << log;   // progress lines
     EXPECT_NE(log.find("val loss"), std::string::npos) << log;
 
@@ -120,7 +129,7 @@ TEST(TrainSmoke, BadFlagsExitWithTwo) {
     EXPECT_NE(log.find("--limb-weight"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --text-samples 0", &log), 2) << log;
     EXPECT_NE(log.find("--text-samples"), std::string::npos) << log;
-    for (const char* bad : {"wave", "wave=", "=3", "wave=x", "wave=0", "wave=2,"}) {
+    for (const char* bad : {"wave", "wave=", "=3", "wave=x", "wave=0", "wave=+3", "wave=101", "wave=2,"}) {
         EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --repeat-contents " + bad, &log), 2) << bad;
         EXPECT_NE(log.find("--repeat-contents"), std::string::npos) << log;
     }

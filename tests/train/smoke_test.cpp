@@ -33,17 +33,19 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
                             " --repeat-contents bow=2";
     ASSERT_EQ(test::run_command(cmd, &log), 0) << log;
     EXPECT_NE(log.find("training clips of 'bow*' appear 2 times per epoch"), std::string::npos) << log;
+    EXPECT_NE(log.find("it/s"), std::string::npos) << log;   // progress lines
+    EXPECT_NE(log.find("val loss"), std::string::npos) << log;
+    std::string none_log;
     // A prefix that no training clip has is refused once the data is read, before anything is written.
     const std::string none = dir + "/none";
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --out " + none +
                                     " --cache " + dir + "/cache.bin --glove " + glove + " --repeat-contents moonwalk=2",
-                                &log),
+                                &none_log),
               2)
-        << log;
-    EXPECT_NE(log.find("--repeat-contents: no training clip's content starts with 'moonwalk'"), std::string::npos) << log;
-    EXPECT_FALSE(fs::exists(none)) << log;
-    EXPECT_NE(log.find("it/s"), std::string::npos) << log;   // progress lines
-    EXPECT_NE(log.find("val loss"), std::string::npos) << log;
+        << none_log;
+    EXPECT_NE(none_log.find("--repeat-contents: no training clip's content starts with 'moonwalk'"), std::string::npos)
+        << none_log;
+    EXPECT_FALSE(fs::exists(none)) << none_log;
 
     // The loss falls: last epoch's validation loss below the first's.
     const auto state = nlohmann::json::parse(read_file(out + "/checkpoint/state.json"));

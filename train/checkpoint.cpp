@@ -1,7 +1,6 @@
 // checkpoint.cpp: bundle and checkpoint files, --init, the training history (see train_torch.h).
 #include "train/train_torch.h"
 
-#include <algorithm>
 #include <filesystem>
 #include <sstream>
 

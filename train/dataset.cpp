@@ -199,7 +199,7 @@ std::vector<int> repeat_contents(const MotionDataset& ds, const std::vector<int>
     for (int i : clips) {
         int times = 1;
         for (const auto& r : repeats)
-            if (ds.clips[i].content.rfind(r.prefix, 0) == 0) times = std::max(times, r.times);
+            if (r.matches(ds.clips[i].content)) times = std::max(times, r.times);
         for (int k = 1; k < times; ++k) out.push_back(i);
     }
     return out;

@@ -80,6 +80,7 @@ constexpr int kMaxContentRepeat = 100;
 struct ContentRepeat {
     std::string prefix;
     int times = 1;
+    bool matches(const std::string& content) const { return content.rfind(prefix, 0) == 0; }
 };
 
 // `clips` with the clips of each repeated content listed `times` times in all (a clip matching

@@ -224,7 +224,7 @@ TrainingData load_training_data(const TrainOptions& o, const Logger& log) {
     }
     for (const auto& r : o.repeat_contents) {
         const size_t n = std::count_if(d.train_clips.begin(), d.train_clips.end(),
-                                       [&](int i) { return ds.clips[i].content.rfind(r.prefix, 0) == 0; });
+                                       [&](int i) { return r.matches(ds.clips[i].content); });
         if (n == 0) throw InputError("--repeat-contents: no training clip's content starts with '" + r.prefix + "'");
         log("repeat: " + std::to_string(n) + " training clips of '" + r.prefix + "*' appear " +
             std::to_string(r.times) + (r.times == 1 ? " time" : " times") + " per epoch");

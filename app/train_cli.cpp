@@ -49,6 +49,8 @@ const char* kTrainUsage =
     "  --crop N            train clips longer than N frames on a random N-frame window (default 0: whole)\n"
     "  --phase-align       start walks, runs and waves at one point of their cycle (left foot ahead,\n"
     "                      waving hand outermost); needed for limbs that step and wave\n"
+    "  --phase-warp        with --decoder-tempo: train the decoder on each periodic clip's own time,\n"
+    "                      warped so that all its cycles are equally long (not in the release)\n"
     "  --warmup-steps N    raise the learning rate linearly from 0 over the first N steps (default 0)\n"
     "  --lr-decay-epochs E then lower it along a cosine to --lr-min over E epochs (default 0: constant)\n"
     "  --lr-min X          the learning rate at the end of the cosine (default 0)\n"
@@ -359,6 +361,8 @@ int run_train(const std::vector<std::string>& args) {
             o.crop_frames = static_cast<int>(r.integer(a, 0, 5000));
         } else if (a == "--phase-align") {
             o.phase_align = true;
+        } else if (a == "--phase-warp") {
+            o.phase_warp = true;
         } else if (a == "--warmup-steps") {
             o.warmup_steps = static_cast<int>(r.integer(a, 0, 100000000));
         } else if (a == "--lr-decay-epochs") {

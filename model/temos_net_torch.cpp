@@ -476,10 +476,11 @@ MotionDecoderImpl::MotionDecoderImpl(const TemosArch& a) : arch(a) {
     }
 }
 
-torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Tensor& valid) {
+torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Tensor& valid,
+                                         const torch::Tensor& positions) {
     const int64_t B = z.size(0), T = valid.size(1), D = arch.latent_dim;
     TORCH_CHECK(T <= arch.max_positions, "at most ", arch.max_positions, " frames");
-    auto x = time_queries(z, T);
+    auto x = time_queries(z, T, positions);
     if (x.size(0) != B) x = x.expand({B, T, D});
     x = maybe_dropout(x, arch.dropout, is_training());
     for (size_t i = 0; i < seqTransDecoder->layers->size(); ++i) x = seqTransDecoder->layer(i).forward(x, z, valid);
@@ -487,11 +488,12 @@ torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Te
     return out.masked_fill(valid.logical_not().unsqueeze(-1), 0.0);
 }
 
-torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T) {
+torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T, const torch::Tensor& positions) {
     const int64_t D = arch.latent_dim;
-    auto pe = query_tempo  // [B, T, D] at each sample's tempo, else [1, T, D]
-                  ? sinusoidal_encoding(torch::arange(T, torch::kFloat32) * torch::exp(log_tempo(z)), D)
-                  : positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);
+    TORCH_CHECK(!positions.defined() || query_tempo, "query positions need the decoder's tempo");
+    auto pe = positions.defined() ? sinusoidal_encoding(positions, D)  // [B, T, D]
+              : query_tempo      ? sinusoidal_encoding(tempo_positions(z, T), D)
+                                 : positional_encoding_table(arch.max_positions, D).slice(0, 0, T).unsqueeze(0);
     if (!query_film) return pe;
     auto film = query_film(z).unsqueeze(1);  // [B, 1, 2D]
     return pe * (1.0 + film.slice(2, 0, D)) + film.slice(2, D, 2 * D);
@@ -499,6 +501,10 @@ torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T)
 
 torch::Tensor MotionDecoderImpl::log_tempo(const torch::Tensor& z) {
     return std::log(2.0) * torch::tanh(query_tempo(z));
+}
+
+torch::Tensor MotionDecoderImpl::tempo_positions(const torch::Tensor& z, int64_t T) {
+    return torch::arange(T, torch::kFloat32) * torch::exp(log_tempo(z));
 }
 
 torch::Tensor MotionDecoderImpl::decode_same_length(const torch::Tensor& z, int64_t T) {

@@ -222,8 +222,10 @@ class MotionDecoderImpl : public torch::nn::Module {
 public:
     explicit MotionDecoderImpl(const TemosArch& arch);
     // z [B, D], valid [B, T] (frame t of sample b is real) -> normalised features [B, T, 64],
-    // padded frames 0. Differentiable; honours train()/eval().
-    torch::Tensor forward(const torch::Tensor& z, const torch::Tensor& valid);
+    // padded frames 0. Differentiable; honours train()/eval(). `positions` [B, T], when given
+    // (with arch.decoder_query_tempo only), are the time encoding's positions instead of t * r(z):
+    // training with a clip's own cycle-warped time (TrainOptions::phase_warp).
+    torch::Tensor forward(const torch::Tensor& z, const torch::Tensor& valid, const torch::Tensor& positions = {});
     // Inference for B latents that share one length T (no padding), under InferenceMode: with the
     // release's queries the first layer's self-attention sees only the positional encoding,
     // identical for every sample, so it runs once and is broadcast (modulated queries differ per
@@ -245,11 +247,13 @@ public:
     TemosArch arch;
     bool bf16 = false;
 
-    // [1 or B, T, D]: the sinusoidal encoding (at positions t * tempo with
+    // [1 or B, T, D]: the sinusoidal encoding (at `positions`, else at t * tempo with
     // arch.decoder_query_tempo), modulated by z with arch.decoder_query_film.
-    torch::Tensor time_queries(const torch::Tensor& z, int64_t frames);
+    torch::Tensor time_queries(const torch::Tensor& z, int64_t frames, const torch::Tensor& positions = {});
     // [B, 1]: log of the tempo r(z) of arch.decoder_query_tempo (see model/temos_net.h).
     torch::Tensor log_tempo(const torch::Tensor& z);
+    // [B, T]: the positions t * r(z) the time encoding is taken at (arch.decoder_query_tempo).
+    torch::Tensor tempo_positions(const torch::Tensor& z, int64_t frames);
 
 private:
     // [1, T, D]: norm1(PE + self_attn(PE)) of layer 0 for the release's queries, kept per length

@@ -9,7 +9,7 @@
 namespace tv::training {
 
 Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
-                   const std::vector<int>& starts) {
+                   const std::vector<int>& starts, double warp_reference) {
     Sample s{f, std::move(word_ids), 0, f->frames};
     std::vector<int> usable;
     for (int t : starts)
@@ -23,6 +23,9 @@ Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames
         s.frames = crop_frames;
     }
     s.cycle_frames = cycle_length_frames(starts);
+    if (warp_reference > 0 && !usable.empty())
+        s.warped_positions = cycle_warped_positions(starts, s.start, s.frames, warp_reference, std::exp(-kTempoReach),
+                                                    std::exp(kTempoReach));
     return s;
 }
 
@@ -36,10 +39,15 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     std::vector<float> feats(static_cast<size_t>(B * T * kNumFeatures), 0.0f);
     std::vector<int64_t> lengths(B), ids(static_cast<size_t>(B * L), 0);
     std::vector<uint8_t> wvalid(static_cast<size_t>(B * L), 0);
-    std::vector<float> log_cycle(B, 0.0f), has_cycle(B, 0.0f);
+    std::vector<float> log_cycle(B, 0.0f), has_cycle(B, 0.0f), positions(static_cast<size_t>(B * T), 0.0f);
+    std::vector<uint8_t> has_warp(B, 0);
     for (int64_t b = 0; b < B; ++b) {
         const Sample& s = samples[b];
         lengths[b] = s.frames;
+        if (!s.warped_positions.empty()) {
+            std::copy(s.warped_positions.begin(), s.warped_positions.end(), positions.begin() + b * T);
+            has_warp[b] = 1;
+        }
         if (s.cycle_frames > 0) {
             log_cycle[b] = static_cast<float>(std::log(s.cycle_frames));
             has_cycle[b] = 1.0f;
@@ -57,6 +65,10 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     batch.features = torch::from_blob(feats.data(), {B, T, kNumFeatures}, torch::kFloat32).clone();
     batch.log_cycle_frames = torch::tensor(log_cycle);
     batch.has_cycle = torch::tensor(has_cycle);
+    if (std::count(has_warp.begin(), has_warp.end(), 1) > 0) {
+        batch.warped_positions = torch::from_blob(positions.data(), {B, T}, torch::kFloat32).clone();
+        batch.has_warp = torch::from_blob(has_warp.data(), {B}, torch::kUInt8).clone().to(torch::kBool);
+    }
     batch.valid = net::lengths_to_valid(torch::from_blob(lengths.data(), {B}, torch::kInt64).clone(), T);
     const auto id_tensor = torch::from_blob(ids.data(), {B * L}, torch::kInt64).clone();
     batch.words_valid = torch::from_blob(wvalid.data(), {B, L}, torch::kUInt8).clone().to(torch::kBool);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -465,6 +466,32 @@ int cycle_length_frames(const std::vector<int>& starts) {
     for (size_t i = 1; i < starts.size(); ++i) gaps.push_back(starts[i] - starts[i - 1]);
     std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
     return gaps[gaps.size() / 2];
+}
+
+std::vector<float> cycle_warped_positions(const std::vector<int>& starts, int start, int frames, double reference,
+                                          double min_rate, double max_rate) {
+    const int median = cycle_length_frames(starts);
+    if (median <= 0 || frames <= 0) return {};
+    const double median_rate = reference / median;
+    if (median_rate < min_rate || median_rate > max_rate) return {};
+    // Warped time of each start (the first at 0), then of any frame by linear interpolation.
+    std::vector<double> knots(starts.size(), 0.0);
+    for (size_t k = 1; k < starts.size(); ++k) {
+        const int gap = starts[k] - starts[k - 1];
+        const double cycles = std::max(1.0, std::round(static_cast<double>(gap) / median));
+        knots[k] = knots[k - 1] + std::clamp(cycles * reference / gap, min_rate, max_rate) * gap;
+    }
+    const auto warped = [&](int t) {
+        if (t <= starts.front()) return knots.front() - (starts.front() - t) * median_rate;
+        if (t >= starts.back()) return knots.back() + (t - starts.back()) * median_rate;
+        const size_t k = static_cast<size_t>(std::upper_bound(starts.begin(), starts.end(), t) - starts.begin());
+        const double u = static_cast<double>(t - starts[k - 1]) / (starts[k] - starts[k - 1]);
+        return knots[k - 1] + u * (knots[k] - knots[k - 1]);
+    };
+    std::vector<float> out(static_cast<size_t>(frames));
+    const double origin = warped(start);
+    for (int t = 0; t < frames; ++t) out[static_cast<size_t>(t)] = static_cast<float>(warped(start + t) - origin);
+    return out;
 }
 
 std::vector<int> cycle_start_frames(const Features& f, const std::string& content) {

@@ -106,6 +106,16 @@ std::vector<int> cycle_start_frames(const Features& features, const std::string&
 // fewer than two starts.
 int cycle_length_frames(const std::vector<int>& starts);
 
+// Positions of frames [start, start + frames) on a time axis on which every cycle between the
+// `starts` of cycle_start_frames lasts `reference` units (TrainOptions::phase_warp), counted from
+// the window's first frame: within each gap between two starts, time runs linearly, and a gap of
+// about n median cycles (a start the detector missed) counts n cycles; before the first start and
+// after the last, time runs at the median cycle's rate. Empty (no warp) for fewer than two starts
+// or when reference / median cycle lies outside [min_rate, max_rate], the rates a decoder tempo can
+// take; each gap's rate is kept inside that range too.
+std::vector<float> cycle_warped_positions(const std::vector<int>& starts, int start, int frames, double reference,
+                                          double min_rate, double max_rate);
+
 // The split of one group under the rule above, given its rank within its (dataset, content).
 Split split_for_rank(int rank);
 // The split's ordering key: FNV-1a's xor-then-multiply by the 64-bit FNV prime 1099511628211, but

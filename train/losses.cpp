@@ -66,6 +66,14 @@ private:
     bool was_training_;
 };
 
+// The decoder's query positions for latents z [R, latent] of a batch: the warped positions of the
+// clips that have them (--phase-warp), t * r(z) for the others; undefined without warped clips.
+torch::Tensor query_positions(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z) {
+    if (!b.warped_positions.defined()) return {};
+    const auto tempo = model.motiondecoder->tempo_positions(z, b.valid.size(1));
+    return torch::where(b.has_warp.unsqueeze(1), b.warped_positions, tempo);
+}
+
 // Best-of-K text sampling (--text-samples): of the shard's K text noises per clip, the one whose
 // decoding reconstructs the clip best, [rows, latent]. Chosen without gradient and with the decoder
 // in evaluation mode (no dropout), so the choice depends on the noise alone; one noise at a time,
@@ -77,7 +85,9 @@ torch::Tensor best_text_noise(net::TemosNetImpl& model, const Shard& shard, cons
     const auto sigma = torch::exp(logvar / 2);
     const auto& b = shard.batch;
     const auto error_of = [&](const torch::Tensor& noise) {  // [R]
-        return reconstruction_errors(model.motiondecoder->forward(mu + sigma * noise, b.valid), b.features, dim_weights);
+        const auto z = mu + sigma * noise;
+        return reconstruction_errors(model.motiondecoder->forward(z, b.valid, query_positions(model, b, z)), b.features,
+                                     dim_weights);
     };
     auto best_noise = shard.noise_text;
     auto best_error = error_of(best_noise);
@@ -156,8 +166,8 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
                                 : shard.noise_text;
     const auto zt = dt.mu + torch::exp(dt.logvar / 2) * noise_text;
     const auto zm = dm.mu + torch::exp(dm.logvar / 2) * shard.noise_motion;
-    const auto out_t = model.motiondecoder->forward(zt, batch.valid);
-    const auto out_m = model.motiondecoder->forward(zm, batch.valid);
+    const auto out_t = model.motiondecoder->forward(zt, batch.valid, query_positions(model, batch, zt));
+    const auto out_m = model.motiondecoder->forward(zm, batch.valid, query_positions(model, batch, zm));
     // Each term is this shard's part of the global batch's mean: summed over the shard and divided
     // by the global count, so that the ranks' terms (and gradients) add up to the mean over the
     // whole global batch. With one rank these are the plain means of the paper's recipe.
@@ -190,8 +200,7 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
         // cycle of phase error is another local minimum. Validation clips are not phase-aligned
         // and have no cycle, so the validation loss stays comparable with runs without a tempo.
         const double log_reference = std::log(tempo_reference_frames(model.motiondecoder->arch.latent_dim));
-        const double reach = 0.95 * std::log(2.0);
-        const auto target = (log_reference - batch.log_cycle_frames).clamp(-reach, reach);
+        const auto target = (log_reference - batch.log_cycle_frames).clamp(-kTempoReach, kTempoReach);
         const auto error = [&](const torch::Tensor& z) {
             return ((model.motiondecoder->log_tempo(z).squeeze(1) - target).pow(2) * batch.has_cycle).sum();
         };

@@ -124,6 +124,7 @@ void check_options(const TrainOptions& o) {
     if (o.resume && !o.init_from.empty()) throw InputError("--init: cannot be combined with --resume");
     if (o.arch.query_tempo && !o.arch.query_film) throw InputError("--decoder-tempo: needs --decoder-film");
     if (o.arch.query_tempo && !o.phase_align) throw InputError("--decoder-tempo: needs --phase-align (its cycles)");
+    if (o.phase_warp && !o.arch.query_tempo) throw InputError("--phase-warp: needs --decoder-tempo (and --phase-align)");
 }
 
 // The learning rate of step `step` (0-based) under the warm-up and cosine options (train.h).
@@ -221,6 +222,17 @@ TrainingData load_training_data(const TrainOptions& o, const Logger& log) {
         }
         log("phase alignment: " + std::to_string(aligned) + " of " + std::to_string(d.train_clips.size()) +
             " training clips walk, run or wave; they start at one point of their cycle");
+        if (o.phase_warp) {
+            const double reference = tempo_reference_frames(o.arch.latent);
+            const size_t warped = std::count_if(d.train_clips.begin(), d.train_clips.end(), [&](int i) {
+                const auto& starts = d.cycle_starts[i];
+                return !starts.empty() && !cycle_warped_positions(starts, starts.front(), 1, reference,
+                                                                  std::exp(-kTempoReach), std::exp(kTempoReach))
+                                               .empty();
+            });
+            log("phase warp: " + std::to_string(warped) + " of them are decoded on their cycle-warped time in "
+                "training (the others' cycles are beyond the tempo's reach)");
+        }
     }
     for (const auto& r : o.repeat_contents) {
         const size_t n = std::count_if(d.train_clips.begin(), d.train_clips.end(),
@@ -279,7 +291,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--velocity-weight", o.velocity_weight}, {"--limb-weight", o.limb_weight},
             {"--text-samples", o.text_samples},
             {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},
-            {"--phase-align", o.phase_align}, {"--resume", o.resume}, {"--init", !o.init_from.empty()},
+            {"--phase-align", o.phase_align}, {"--phase-warp", o.phase_warp}, {"--resume", o.resume}, {"--init", !o.init_from.empty()},
             {"--quick", o.quick},
             {"--data", std::to_string(clips.size()) + " train clips, " + fingerprint(clips)},
             {"--glove / --vocab", std::to_string(d.table.size()) + " words, " + fingerprint(d.table.words())}};
@@ -327,6 +339,7 @@ void on_writer(Communicator& comm, const std::string& key, const std::function<v
 // dropout, window) from the same generator, so the data order does not depend on the world size.
 std::vector<Sample> global_batch_samples(const std::vector<int>& clips, const TrainingData& d, const TrainOptions& o,
                                          std::mt19937_64& rng) {
+    const double warp_reference = o.phase_warp ? tempo_reference_frames(o.arch.latent) : 0.0;
     std::vector<Sample> samples;
     for (int i : clips) {
         const DatasetClip& c = d.ds.clips[i];
@@ -334,7 +347,8 @@ std::vector<Sample> global_batch_samples(const std::vector<int>& clips, const Tr
         const std::string content = mirror ? mirror_content(c.content) : c.content;
         const std::vector<int> ids = encode_ids(d.table, random_sentence(content, c.style, PhrasingSet::kTrain, rng));
         samples.push_back(make_sample(mirror ? &c.mirrored : &c.features, drop_words(ids, o.word_dropout, rng),
-                                      o.crop_frames, rng, mirror ? d.cycle_starts_mirrored[i] : d.cycle_starts[i]));
+                                      o.crop_frames, rng, mirror ? d.cycle_starts_mirrored[i] : d.cycle_starts[i],
+                                      warp_reference));
     }
     return samples;
 }

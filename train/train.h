@@ -128,6 +128,14 @@ struct TrainOptions {
     // them learns their average: legs that do not step, hands that do not wave. Generated walks
     // then start with the left foot ahead.
     bool phase_align = false;
+    // Not in the paper; with phase_align and a decoder tempo: the decoder is trained on each
+    // periodic clip's own time, warped so that every one of its cycles (tv::cycle_warped_positions)
+    // lasts the tempo's reference cycle, instead of on t * r(z). A real clip's cycles vary in length
+    // (a wave speeds up and slows down); decoded at one steady tempo, its later cycles drift out of
+    // phase and the decoder learns their average, a hand that stops waving after a cycle or two.
+    // With the warp every cycle of every clip falls on the same positions; generation still runs
+    // at the steady tempo r(z), which the tempo loss keeps at the clip's median cycle.
+    bool phase_warp = false;
     int threads = 1;         // torch intra-op threads
     int vocab_rank = 30000;  // most frequent GloVe words kept in the bundle
     bool float16_weights = true;  // bundle weights stored as F16 (half the size; checked to load)

@@ -40,13 +40,17 @@ struct Sample {
     int start = 0;
     int frames = 0;
     double cycle_frames = 0;  // cycle_length_frames of the clip's cycle starts; 0 = not periodic
+    // The decoder's query positions for the window's frames, on the clip's cycle-warped time
+    // (--phase-warp, tv::cycle_warped_positions); empty: the tempo's t * r(z).
+    std::vector<float> warped_positions;
 };
 
 // A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it. With
 // `starts` (phase-aligned training), the clip or window begins at one of those frames, drawn at
-// random among those that leave at least 10 frames, and the sample's cycle length is theirs.
+// random among those that leave at least 10 frames, and the sample's cycle length is theirs; with
+// `warp_reference` > 0 too, its frames get positions on which each cycle lasts that many units.
 Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
-                   const std::vector<int>& starts = {});
+                   const std::vector<int>& starts = {}, double warp_reference = 0);
 
 struct Batch {
     torch::Tensor features;   // [B, T, 64] normalised, padded with 0
@@ -56,6 +60,9 @@ struct Batch {
     // [B]: log of each clip's Sample::cycle_frames, and 1 where it has a cycle (else 0), for the
     // decoder tempo's loss (--decoder-tempo).
     torch::Tensor log_cycle_frames, has_cycle;
+    // [B, T] the samples' Sample::warped_positions (0 elsewhere) and [B] bool, true where a sample
+    // has them; both undefined when none has.
+    torch::Tensor warped_positions, has_warp;
 };
 
 Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table);
@@ -98,6 +105,8 @@ std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::str
 // channel nearest a walking stride (14 frames, 0.9 Hz at 12.5 fps), 14.9 frames at latent 128.
 // A cycle decoded at tempo reference / cycle then runs exactly at that channel's frequency.
 double tempo_reference_frames(int64_t latent_dim);
+// How far the tempo's targets may go: |log r| <= kTempoReach, inside the tempo's range 0.5..2.
+constexpr double kTempoReach = 0.95 * M_LN2;
 
 // Per dimension, std of the normalised features' frame-to-frame differences over `clips` (originals
 // and mirrors), as the reciprocal that velocity_loss multiplies by.

@@ -226,5 +226,30 @@ TEST(Dataset, CycleStartsOfWavesAreTheWavingHandsOutermostFrames) {
     EXPECT_TRUE(cycle_start_frames(f, "bow").empty());
 }
 
+TEST(Dataset, CycleWarpedTimeGivesEveryCycleTheReferenceLength) {
+    // Cycles of 10, 14 and 12 frames (median 12), a reference of 12 units per cycle.
+    const std::vector<int> starts = {5, 15, 29, 41};
+    const std::vector<float> w = cycle_warped_positions(starts, 5, 45, 12.0, 0.5, 2.0);
+    ASSERT_EQ(w.size(), 45u);
+    EXPECT_FLOAT_EQ(w[0], 0.0f);
+    EXPECT_FLOAT_EQ(w[10], 12.0f);  // frame 15, the second start
+    EXPECT_FLOAT_EQ(w[24], 24.0f);  // frame 29
+    EXPECT_FLOAT_EQ(w[36], 36.0f);  // frame 41
+    EXPECT_FLOAT_EQ(w[5], 6.0f);    // halfway through the 10-frame cycle
+    EXPECT_FLOAT_EQ(w[17], 18.0f);  // halfway through the 14-frame one
+    EXPECT_FLOAT_EQ(w[44], 36.0f + 8.0f);  // after the last start: the median rate, 1 unit per frame
+    // A window from a later start counts from there; frames before the first start run back at the
+    // median rate.
+    EXPECT_FLOAT_EQ(cycle_warped_positions(starts, 15, 5, 12.0, 0.5, 2.0)[0], 0.0f);
+    EXPECT_FLOAT_EQ(cycle_warped_positions(starts, 0, 10, 12.0, 0.5, 2.0)[5], 5.0f);
+    // A gap of about two median cycles (a start the detector missed) counts two cycles.
+    EXPECT_FLOAT_EQ(cycle_warped_positions({0, 12, 36, 48}, 0, 49, 12.0, 0.5, 2.0)[36], 36.0f);
+    // Each gap's rate stays in the tempo's range: a 5-frame cycle at reference 12 would need 2.4.
+    EXPECT_FLOAT_EQ(cycle_warped_positions({0, 12, 17, 29}, 0, 30, 12.0, 0.5, 2.0)[5 + 12], 12.0f + 10.0f);
+    // No warp without a cycle, or when the median cycle is beyond the tempo's reach.
+    EXPECT_TRUE(cycle_warped_positions({4}, 4, 20, 12.0, 0.5, 2.0).empty());
+    EXPECT_TRUE(cycle_warped_positions({0, 40, 80}, 0, 81, 12.0, 0.5, 2.0).empty());
+}
+
 }  // namespace
 }  // namespace tv

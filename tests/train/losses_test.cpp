@@ -142,5 +142,42 @@ TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
     EXPECT_LT(model->motiondecoder->query_tempo->bias.grad().item<double>(), 0.0);
 }
 
+TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
+    TemosArch arch = tiny_glove_arch();
+    arch.decoder_query_film = arch.decoder_query_tempo = true;
+    net::TemosNet model(arch);
+    model->eval();  // no dropout: decodings comparable
+
+    Features periodic = make_features(60), still = make_features(30);
+    std::mt19937_64 rng(1);
+    const std::vector<int> starts = {4, 14, 28, 40};  // cycles of 10, 14, 12 frames
+    const Sample warped = make_sample(&periodic, {1}, 0, rng, starts, 12.0);
+    EXPECT_EQ(warped.warped_positions, cycle_warped_positions(starts, warped.start, warped.frames, 12.0,
+                                                              std::exp(-kTempoReach), std::exp(kTempoReach)));
+    EXPECT_TRUE(make_sample(&periodic, {1}, 0, rng, starts).warped_positions.empty()) << "no reference, no warp";
+    EXPECT_TRUE(make_sample(&still, {1}, 0, rng, {}, 12.0).warped_positions.empty()) << "no cycle, no warp";
+
+    FeatureStats stats;
+    stats.std.fill(1.0f);
+    const Batch batch = make_batch({warped, make_sample(&still, {2}, 0, rng, {}, 12.0)}, stats, torch::randn({4, kGloveDim}));
+    ASSERT_TRUE(batch.has_warp.defined());
+    EXPECT_TRUE(batch.has_warp[0].item<bool>());
+    EXPECT_FALSE(batch.has_warp[1].item<bool>());
+    for (int t = 0; t < warped.frames; t += 7)
+        EXPECT_FLOAT_EQ(batch.warped_positions[0][t].item<float>(), warped.warped_positions[t]);
+    EXPECT_FALSE(make_batch({make_sample(&still, {2}, 0, rng)}, stats, torch::randn({4, kGloveDim})).has_warp.defined());
+
+    // Given positions replace t * r(z): the tempo's own positions decode as without any, and the
+    // warped ones decode differently.
+    torch::NoGradGuard no_grad;
+    const auto z = torch::randn({2, arch.latent_dim});
+    model->motiondecoder->query_tempo->bias.fill_(0.3);
+    const auto plain = model->motiondecoder->forward(z, batch.valid);
+    const auto at_tempo = model->motiondecoder->forward(z, batch.valid, model->motiondecoder->tempo_positions(z, batch.valid.size(1)));
+    EXPECT_TRUE(torch::allclose(plain, at_tempo, 1e-5, 1e-6));
+    const auto warp = model->motiondecoder->forward(z, batch.valid, batch.warped_positions);
+    EXPECT_FALSE(torch::allclose(plain[0], warp[0], 1e-3, 1e-3));
+}
+
 }  // namespace
 }  // namespace tv::training

@@ -1,5 +1,6 @@
 // train_torch.h: the trainer's pieces that work on tensors (internal to train/; includes torch).
 //
+// train/training_data.cpp  options checking, the data set and GloVe table, the rank agreement
 // train/batches.cpp   samples and padded batches of clips, the epoch's batch order
 // train/losses.cpp    the TEMOS losses of a batch and the validation limb-speed measure
 // train/checkpoint.cpp  bundle and checkpoint files, --init, the training history
@@ -30,6 +31,32 @@ namespace tv::training {
 TemosArch make_arch(const TrainOptions& o);
 // malloc settings that keep a step's freed blocks for the next step (see train.cpp).
 void keep_freed_blocks_for_reuse();
+
+// [SECTION] Options and data (train/training_data.cpp)
+
+// InputError naming the flag of the first option out of range or in conflict with another.
+void check_options(const TrainOptions& o);
+
+// Everything train_temos reads from the data folder and the GloVe package.
+struct TrainingData {
+    MotionDataset ds;
+    std::vector<int> train_clips, val_clips;
+    torch::Tensor velocity_inv_std;
+    // Phase-aligned starts per clip and per mirrored clip (--phase-align; empty otherwise).
+    std::vector<std::vector<int>> cycle_starts, cycle_starts_mirrored;
+    GloveTable table;
+    torch::Tensor table_tensor;
+};
+
+// Reads the data set (the dataset cache, built when missing), its splits or --only-clips, the
+// phase-aligned cycles and the GloVe table (the bundle's own on --resume), logging each.
+TrainingData load_training_data(const TrainOptions& o, const std::function<void(const std::string&)>& log);
+
+// The clips one epoch visits: --repeat-contents, then the rare contents' repeats.
+std::vector<int> epoch_clip_list(const TrainingData& d, const TrainOptions& o, std::mt19937_64& rng);
+
+// What every rank of a run must agree on, keyed by the flag a user would fix.
+nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d);
 
 // [SECTION] Batches (train/batches.cpp)
 

@@ -10,7 +10,7 @@ namespace tv::training {
 
 Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
                    const std::vector<int>& starts, double warp_reference) {
-    Sample s{f, std::move(word_ids), 0, f->frames};
+    Sample s{f, std::move(word_ids), 0, f->frames, 0.0, {}};
     std::vector<int> usable;
     for (int t : starts)
         if (t <= f->frames - 10) usable.push_back(t);

@@ -45,7 +45,7 @@ StepBenchmarkResult benchmark_train_step(const StepBenchmark& c) {
     for (auto& f : features) {
         std::vector<int> ids(static_cast<size_t>(c.words));
         for (int& id : ids) id = static_cast<int>(rng() % 64);
-        global.push_back(Sample{&f, ids, 0, c.frames});
+        global.push_back(Sample{&f, ids, 0, c.frames, 0.0, {}});
     }
     StepBenchmarkResult r;
     r.world_size = comm.world_size();

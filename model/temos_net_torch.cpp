@@ -480,6 +480,7 @@ torch::Tensor MotionDecoderImpl::forward(const torch::Tensor& z, const torch::Te
                                          const torch::Tensor& positions) {
     const int64_t B = z.size(0), T = valid.size(1), D = arch.latent_dim;
     TORCH_CHECK(T <= arch.max_positions, "at most ", arch.max_positions, " frames");
+    TORCH_CHECK(!positions.defined() || positions.sizes() == valid.sizes(), "query positions must be [B, T]");
     auto x = time_queries(z, T, positions);
     if (x.size(0) != B) x = x.expand({B, T, D});
     x = maybe_dropout(x, arch.dropout, is_training());

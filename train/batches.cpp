@@ -24,9 +24,12 @@ Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames
     }
     s.cycle_frames = cycle_length_frames(starts);
     if (warp_reference > 0 && !usable.empty())
-        s.warped_positions = cycle_warped_positions(starts, s.start, s.frames, warp_reference, std::exp(-kTempoReach),
-                                                    std::exp(kTempoReach));
+        s.warped_positions = tempo_warped_positions(starts, s.start, s.frames, warp_reference);
     return s;
+}
+
+std::vector<float> tempo_warped_positions(const std::vector<int>& starts, int start, int frames, double reference) {
+    return cycle_warped_positions(starts, start, frames, reference, std::exp(-kTempoReach), std::exp(kTempoReach));
 }
 
 Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table) {
@@ -65,7 +68,7 @@ Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, 
     batch.features = torch::from_blob(feats.data(), {B, T, kNumFeatures}, torch::kFloat32).clone();
     batch.log_cycle_frames = torch::tensor(log_cycle);
     batch.has_cycle = torch::tensor(has_cycle);
-    if (std::count(has_warp.begin(), has_warp.end(), 1) > 0) {
+    if (std::find(has_warp.begin(), has_warp.end(), 1) != has_warp.end()) {
         batch.warped_positions = torch::from_blob(positions.data(), {B, T}, torch::kFloat32).clone();
         batch.has_warp = torch::from_blob(has_warp.data(), {B}, torch::kUInt8).clone().to(torch::kBool);
     }

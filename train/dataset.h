@@ -112,7 +112,8 @@ int cycle_length_frames(const std::vector<int>& starts);
 // about n median cycles (a start the detector missed) counts n cycles; before the first start and
 // after the last, time runs at the median cycle's rate. Empty (no warp) for fewer than two starts
 // or when reference / median cycle lies outside [min_rate, max_rate], the rates a decoder tempo can
-// take; each gap's rate is kept inside that range too.
+// take; each gap's rate is kept inside that range too (so the starts after a gap whose rate was
+// clamped are off the multiples of `reference` by what the clamp took).
 std::vector<float> cycle_warped_positions(const std::vector<int>& starts, int start, int frames, double reference,
                                           double min_rate, double max_rate);
 

@@ -66,14 +66,6 @@ private:
     bool was_training_;
 };
 
-// The decoder's query positions for latents z [R, latent] of a batch: the warped positions of the
-// clips that have them (--phase-warp), t * r(z) for the others; undefined without warped clips.
-torch::Tensor query_positions(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z) {
-    if (!b.warped_positions.defined()) return {};
-    const auto tempo = model.motiondecoder->tempo_positions(z, b.valid.size(1));
-    return torch::where(b.has_warp.unsqueeze(1), b.warped_positions, tempo);
-}
-
 // Best-of-K text sampling (--text-samples): of the shard's K text noises per clip, the one whose
 // decoding reconstructs the clip best, [rows, latent]. Chosen without gradient and with the decoder
 // in evaluation mode (no dropout), so the choice depends on the noise alone; one noise at a time,
@@ -112,6 +104,12 @@ double tempo_reference_frames(int64_t latent_dim) {
             best = period;
     }
     return best;
+}
+
+torch::Tensor query_positions(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z) {
+    if (!b.warped_positions.defined()) return {};
+    const auto tempo = model.motiondecoder->tempo_positions(z, b.valid.size(1));
+    return torch::where(b.has_warp.unsqueeze(1), b.warped_positions, tempo);
 }
 
 torch::Tensor reconstruction_dim_weights(double limb_weight) {

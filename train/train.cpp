@@ -84,7 +84,6 @@ std::string format_duration(double s) {
     return buf;
 }
 
-
 // The learning rate of step `step` (0-based) under the warm-up and cosine options (train.h).
 double learning_rate_at(const TrainOptions& o, long long step, int batches_per_epoch) {
     double lr = o.lr;
@@ -100,8 +99,6 @@ double learning_rate_at(const TrainOptions& o, long long step, int batches_per_e
 void set_learning_rate(torch::optim::AdamW& optimizer, double lr) {
     for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
 }
-
-
 
 // Every rank publishes its fields; each compares them with rank 0's (rank 0 with everyone's), and
 // a difference is an InputError naming the option and both values.

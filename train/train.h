@@ -133,8 +133,9 @@ struct TrainOptions {
     // lasts the tempo's reference cycle, instead of on t * r(z). A real clip's cycles vary in length
     // (a wave speeds up and slows down); decoded at one steady tempo, its later cycles drift out of
     // phase and the decoder learns their average, a hand that stops waving after a cycle or two.
-    // With the warp every cycle of every clip falls on the same positions; generation still runs
-    // at the steady tempo r(z), which the tempo loss keeps at the clip's median cycle.
+    // With the warp the cycles of every clip fall on the same positions (after a cycle too short or
+    // too long for the tempo's range, later ones are off by what that cycle's rate was clamped by);
+    // generation still runs at the steady tempo r(z), which the tempo loss keeps at the median cycle.
     bool phase_warp = false;
     int threads = 1;         // torch intra-op threads
     int vocab_rank = 30000;  // most frequent GloVe words kept in the bundle

@@ -75,9 +75,13 @@ struct Sample {
 // A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it. With
 // `starts` (phase-aligned training), the clip or window begins at one of those frames, drawn at
 // random among those that leave at least 10 frames, and the sample's cycle length is theirs; with
-// `warp_reference` > 0 too, its frames get positions on which each cycle lasts that many units.
+// `warp_reference` > 0 too, its frames get tempo_warped_positions (none when out of reach).
 Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
                    const std::vector<int>& starts = {}, double warp_reference = 0);
+
+// tv::cycle_warped_positions with each cycle `reference` units long and the rates a decoder tempo
+// can take (kTempoReach); empty for fewer than two starts or a median cycle the tempo cannot reach.
+std::vector<float> tempo_warped_positions(const std::vector<int>& starts, int start, int frames, double reference);
 
 struct Batch {
     torch::Tensor features;   // [B, T, 64] normalised, padded with 0
@@ -132,7 +136,8 @@ std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::str
 // channel nearest a walking stride (14 frames, 0.9 Hz at 12.5 fps), 14.9 frames at latent 128.
 // A cycle decoded at tempo reference / cycle then runs exactly at that channel's frequency.
 double tempo_reference_frames(int64_t latent_dim);
-// How far the tempo's targets may go: |log r| <= kTempoReach, inside the tempo's range 0.5..2.
+// How far the tempo's targets, and the rates of --phase-warp's time, may go: |log r| <= kTempoReach,
+// inside the tempo's range 0.5..2.
 constexpr double kTempoReach = 0.95 * M_LN2;
 
 // Per dimension, std of the normalised features' frame-to-frame differences over `clips` (originals
@@ -150,6 +155,11 @@ torch::Tensor reconstruction_sum(const torch::Tensor& out, const torch::Tensor& 
 // The same per sequence, [N] (summed over frames and dims).
 torch::Tensor reconstruction_errors(const torch::Tensor& out, const torch::Tensor& target,
                                     const torch::Tensor& dim_weights);
+
+// The decoder's query positions for latents z [B, latent] of a batch: the warped positions of the
+// clips that have them (--phase-warp), t * r(z) for the others; undefined without warped clips
+// (the decoder then takes t * r(z) itself).
+torch::Tensor query_positions(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z);
 
 struct Losses {
     torch::Tensor total, rec_text, rec_motion, kl, latent, velocity, tempo;

@@ -153,12 +153,10 @@ TrainingData load_training_data(const TrainOptions& o, const std::function<void(
             const double reference = tempo_reference_frames(o.arch.latent);
             const size_t warped = std::count_if(d.train_clips.begin(), d.train_clips.end(), [&](int i) {
                 const auto& starts = d.cycle_starts[i];
-                return !starts.empty() && !cycle_warped_positions(starts, starts.front(), 1, reference,
-                                                                  std::exp(-kTempoReach), std::exp(kTempoReach))
-                                               .empty();
+                return !starts.empty() && !tempo_warped_positions(starts, starts.front(), 1, reference).empty();
             });
             log("phase warp: " + std::to_string(warped) + " of them are decoded on their cycle-warped time in "
-                "training (the others' cycles are beyond the tempo's reach)");
+                "training (the others have a single cycle start or cycles beyond the tempo's reach)");
         }
     }
     for (const auto& r : o.repeat_contents) {

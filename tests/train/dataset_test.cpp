@@ -238,10 +238,10 @@ TEST(Dataset, CycleWarpedTimeGivesEveryCycleTheReferenceLength) {
     EXPECT_FLOAT_EQ(w[5], 6.0f);    // halfway through the 10-frame cycle
     EXPECT_FLOAT_EQ(w[17], 18.0f);  // halfway through the 14-frame one
     EXPECT_FLOAT_EQ(w[44], 36.0f + 8.0f);  // after the last start: the median rate, 1 unit per frame
-    // A window from a later start counts from there; frames before the first start run back at the
-    // median rate.
-    EXPECT_FLOAT_EQ(cycle_warped_positions(starts, 15, 5, 12.0, 0.5, 2.0)[0], 0.0f);
-    EXPECT_FLOAT_EQ(cycle_warped_positions(starts, 0, 10, 12.0, 0.5, 2.0)[5], 5.0f);
+    // A window from a later start counts from there (frame 29 is one cycle after frame 15); frames
+    // before the first start run at the median rate (here 24 units per 12 frames).
+    EXPECT_FLOAT_EQ(cycle_warped_positions(starts, 15, 20, 12.0, 0.5, 2.0)[14], 12.0f);
+    EXPECT_FLOAT_EQ(cycle_warped_positions(starts, 0, 10, 24.0, 0.5, 2.0)[5], 10.0f);
     // A gap of about two median cycles (a start the detector missed) counts two cycles.
     EXPECT_FLOAT_EQ(cycle_warped_positions({0, 12, 36, 48}, 0, 49, 12.0, 0.5, 2.0)[36], 36.0f);
     // Each gap's rate stays in the tempo's range: a 5-frame cycle at reference 12 would need 2.4.

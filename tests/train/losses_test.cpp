@@ -152,8 +152,14 @@ TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
     std::mt19937_64 rng(1);
     const std::vector<int> starts = {4, 14, 28, 40};  // cycles of 10, 14, 12 frames
     const Sample warped = make_sample(&periodic, {1}, 0, rng, starts, 12.0);
-    EXPECT_EQ(warped.warped_positions, cycle_warped_positions(starts, warped.start, warped.frames, 12.0,
-                                                              std::exp(-kTempoReach), std::exp(kTempoReach)));
+    ASSERT_EQ(warped.warped_positions.size(), static_cast<size_t>(warped.frames));
+    // The next cycle start is 12 units (one reference cycle) after the window's first frame; after
+    // the last start, time runs at the median cycle's rate, 1 unit per frame.
+    const auto next = std::upper_bound(starts.begin(), starts.end(), warped.start);
+    if (next != starts.end())
+        EXPECT_FLOAT_EQ(warped.warped_positions[*next - warped.start], 12.0f) << "start " << warped.start;
+    else
+        EXPECT_FLOAT_EQ(warped.warped_positions[10], 10.0f);
     EXPECT_TRUE(make_sample(&periodic, {1}, 0, rng, starts).warped_positions.empty()) << "no reference, no warp";
     EXPECT_TRUE(make_sample(&still, {1}, 0, rng, {}, 12.0).warped_positions.empty()) << "no cycle, no warp";
 
@@ -177,6 +183,22 @@ TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
     EXPECT_TRUE(torch::allclose(plain, at_tempo, 1e-5, 1e-6));
     const auto warp = model->motiondecoder->forward(z, batch.valid, batch.warped_positions);
     EXPECT_FALSE(torch::allclose(plain[0], warp[0], 1e-3, 1e-3));
+
+    // What the losses decode at: the warped clip at its own positions, the other at t * r(z).
+    const auto positions = query_positions(*model, batch, z);
+    EXPECT_TRUE(torch::equal(positions[0], batch.warped_positions[0]));
+    EXPECT_TRUE(torch::allclose(positions[1], model->motiondecoder->tempo_positions(z, batch.valid.size(1))[1]));
+    const Batch unwarped = make_batch({make_sample(&still, {2}, 0, rng)}, stats, torch::randn({4, kGloveDim}));
+    EXPECT_FALSE(query_positions(*model, unwarped, z.slice(0, 0, 1)).defined());
+    // The losses follow: the same clips with and without the warp reconstruct differently.
+    std::mt19937_64 a(5), b(5);
+    const auto shard_of = [&](std::mt19937_64& r, double reference) {
+        return make_shard({make_sample(&periodic, {1}, 0, r, starts, reference), make_sample(&still, {2}, 0, r)}, 0, 1,
+                          stats, torch::randn({4, kGloveDim}), arch.latent_dim, 3);
+    };
+    const Losses with_warp = compute_losses(*model, shard_of(a, 12.0), TrainOptions{}, {});
+    const Losses without = compute_losses(*model, shard_of(b, 0.0), TrainOptions{}, {});
+    EXPECT_NE(with_warp.rec_motion.item<double>(), without.rec_motion.item<double>());
 }
 
 }  // namespace

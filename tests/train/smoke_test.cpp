@@ -86,16 +86,21 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("wrists' and ankles' reconstruction weighted x4"), std::string::npos) << log;
     EXPECT_NE(log.find("text path trained on the best of 3 samples"), std::string::npos) << log;
     EXPECT_EQ(Temos::load(film)->config().architecture.decoder_queries, "latent_film");
-    // --decoder-tempo on top of the film bundle (its tempo starts at 1, the same function), here
-    // with the periodic clips decoded on their warped time (--phase-warp); it needs --decoder-film
-    // and --phase-align, the warp needs the tempo, and a tempo bundle cannot be continued without it.
+    // --decoder-tempo on top of the film bundle (its tempo starts at 1, the same function), then
+    // with the periodic clips decoded on their warped time (--phase-warp); the tempo needs
+    // --decoder-film and --phase-align, the warp needs the tempo, and a tempo bundle cannot be
+    // continued without it.
     const std::string tempo = dir + "/tempo";
-    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --phase-warp --init " + film + " --out " + tempo,
-                                &log),
-              0)
+    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + film + " --out " + tempo, &log), 0)
         << log;
     EXPECT_NE(log.find("decoder queries modulated by the latent at a tempo it sets"), std::string::npos) << log;
     EXPECT_EQ(log.find("phase alignment: 0 of"), std::string::npos) << log;  // there are cycles to teach
+    EXPECT_EQ(log.find("phase warp: "), std::string::npos) << log;
+    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --phase-warp --init " + tempo + " --out " +
+                                    dir + "/warp",
+                                &log),
+              0)
+        << log;
     EXPECT_NE(log.find("phase warp: "), std::string::npos) << log;
     EXPECT_EQ(log.find("phase warp: 0 of"), std::string::npos) << log;
     EXPECT_EQ(log.find(" tempo 0.0000)"), std::string::npos) << log;

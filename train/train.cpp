@@ -73,17 +73,6 @@ double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string format_duration(double s) {
-    if (!std::isfinite(s) || s < 0) return "--:--";
-    const long long t = static_cast<long long>(s + 0.5);
-    char buf[32];
-    if (t >= 3600)
-        std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, (t / 60) % 60, t % 60);
-    else
-        std::snprintf(buf, sizeof buf, "%02lld:%02lld", t / 60, t % 60);
-    return buf;
-}
-
 // The learning rate of step `step` (0-based) under the warm-up and cosine options (train.h).
 double learning_rate_at(const TrainOptions& o, long long step, int batches_per_epoch) {
     double lr = o.lr;
@@ -227,6 +216,17 @@ std::string world_label(int world) { return world == 1 ? "1 rank" : std::to_stri
 }  // namespace
 
 namespace training {
+
+std::string format_duration(double s) {
+    if (!std::isfinite(s) || s < 0) return "--:--";
+    const long long t = static_cast<long long>(s + 0.5);
+    char buf[32];
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", t / 3600, (t / 60) % 60, t % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%02lld:%02lld", t / 60, t % 60);
+    return buf;
+}
 
 // LibTorch takes every activation, gradient and dropout mask from malloc and frees it within the
 // step. glibc serves such multi-megabyte blocks with mmap (or trims the heap top after the free),

@@ -31,6 +31,8 @@ namespace tv::training {
 TemosArch make_arch(const TrainOptions& o);
 // malloc settings that keep a step's freed blocks for the next step (see train.cpp).
 void keep_freed_blocks_for_reuse();
+// Seconds as "mm:ss" or "h:mm:ss" ("--:--" when unknown), for the training log.
+std::string format_duration(double seconds);
 
 // [SECTION] Options and data (train/training_data.cpp)
 

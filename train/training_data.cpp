@@ -20,13 +20,6 @@ namespace fs = std::filesystem;
 namespace tv::training {
 namespace {
 
-// "2.1 s": how long reading the GloVe package took.
-std::string seconds_text(std::chrono::steady_clock::duration d) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f s", std::chrono::duration<double>(d).count());
-    return buf;
-}
-
 long long frames_of(const MotionDataset& ds, const std::vector<int>& clips) {
     long long n = 0;
     for (int i : clips) n += ds.clips[i].features.frames;
@@ -52,10 +45,11 @@ GloveTable load_glove_table(const TrainOptions& o, const std::function<void(cons
     const std::vector<std::string> phrasing_words =
         sentence_vocabulary({PhrasingSet::kTrain, PhrasingSet::kHeldOut});
     GloveTable table = GloveTable::from_wink_json(json, o.vocab_rank, phrasing_words, &missing);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string m;
     for (const auto& w : missing) m += " " + w;
     log("glove: " + std::to_string(table.size()) + " words (" + std::to_string(o.vocab_rank) +
-        " most frequent + the phrasings' words) read in " + seconds_text(std::chrono::steady_clock::now() - t0) +
+        " most frequent + the phrasings' words) read in " + format_duration(seconds) +
         (missing.empty() ? std::string() : "; not in GloVe (skipped in texts):" + m));
     return table;
 }

@@ -36,6 +36,9 @@ const char* kTrainUsage =
     "                      release; a cycle's phase can follow the latent: see the model card)\n"
     "  --decoder-tempo     with --decoder-film --phase-align: the latent also sets the tempo at which\n"
     "                      the time queries run, taught each clip's cycle length (not in the release)\n"
+    "  --tempo-range R     with --decoder-tempo: the tempo spans 1/R..R (default 2: cycles of 8 to 28\n"
+    "                      frames; 5 reaches the fastest hand waves, 3-frame cycles); --init from a\n"
+    "                      bundle of another range keeps its weights, and training re-teaches the tempo\n"
     "  --batch B           batch size (default 32)      --lr X   learning rate (default 1e-4)\n"
     "  --word-dropout P    drop each word of a training sentence with probability P, keeping at least\n"
     "                      one (default 0, as the paper; the default model used 0.1 in its last phase)\n"
@@ -341,6 +344,8 @@ int run_train(const std::vector<std::string>& args) {
             o.arch.query_film = true;
         } else if (a == "--decoder-tempo") {
             o.arch.query_tempo = true;
+        } else if (a == "--tempo-range") {
+            o.arch.tempo_range = r.real(a, 1.1, 64.0);
         } else if (a == "--batch") {
             o.batch = static_cast<int>(r.integer(a, 1, 4096));
         } else if (a == "--lr") {
@@ -423,7 +428,7 @@ int run_train(const std::vector<std::string>& args) {
     }
     if (bench) return run_train_bench(o);
     if (bench_scaling) {
-        std::vector<std::string> arch_args = select_flags(args, {"--layers", "--latent", "--ff", "--heads"}, true);
+        std::vector<std::string> arch_args = select_flags(args, {"--layers", "--latent", "--ff", "--heads", "--tempo-range"}, true);
         if (o.arch.query_film) arch_args.push_back("--decoder-film");
         if (o.arch.query_tempo) arch_args.push_back("--decoder-tempo");
         return run_train_bench_scaling(o, arch_args);

@@ -171,6 +171,7 @@ BundleConfig parse_bundle_config(const std::string& json_text, const std::string
     arch.max_frames = a.integer("max_frames", 1, 1 << 20);
     if (a.has("decoder_queries"))
         arch.decoder_queries = a.choice("decoder_queries", {"positional", "latent_film", "latent_film_tempo"});
+    if (a.has("decoder_tempo_range")) arch.decoder_tempo_range = a.number("decoder_tempo_range", 1.1, 64.0);
     if (arch.latent_dim % arch.num_heads != 0)
         a.fail("num_heads", std::to_string(arch.num_heads) + " does not divide latent_dim " +
                                 std::to_string(arch.latent_dim));
@@ -239,6 +240,7 @@ std::string bundle_config_to_json(const BundleConfig& c) {
                             {"dropout", a.dropout},       {"activation", a.activation},
                             {"nfeats", a.nfeats},         {"max_frames", a.max_frames},
                             {"decoder_queries", a.decoder_queries}};
+    if (a.decoder_queries == "latent_film_tempo") root["architecture"]["decoder_tempo_range"] = a.decoder_tempo_range;
     const TextEncoderConfig& t = c.text_encoder;
     json te = {{"kind", text_encoder_kind_name(t.kind)}};
     if (t.kind == TextEncoderKind::kDistilBert) {

@@ -258,8 +258,7 @@ std::string Temos::summary() const {
     std::ostringstream s;
     s << "TEMOS, text encoder " << a.text_kind << " (width " << a.text_width << "), latent " << a.latent_dim << ", "
       << a.num_layers << " layers x " << a.num_heads << " heads, ff " << a.ff_size
-      << (a.decoder_query_film ? ", decoder queries modulated by the latent" : "")
-      << (a.decoder_query_tempo ? " at a tempo it sets" : "") << "; "
+      << decoder_queries_description(a) << "; "
       << impl_->bundle.config.provenance;
     return s.str();
 }

@@ -2,6 +2,7 @@
 #include "model/temos_net.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "motion/error.h"
 
@@ -86,6 +87,7 @@ TemosArch temos_arch_from_config(const BundleConfig& c) {
     t.max_positions = a.max_frames;
     t.decoder_query_tempo = a.decoder_queries == "latent_film_tempo";
     t.decoder_query_film = a.decoder_queries == "latent_film" || t.decoder_query_tempo;
+    t.decoder_tempo_range = a.decoder_tempo_range;
     t.text_kind = text_encoder_kind_name(c.text_encoder.kind);
     if (c.text_encoder.kind == TextEncoderKind::kDistilBert) {
         const auto& d = c.text_encoder.distilbert;
@@ -96,6 +98,19 @@ TemosArch temos_arch_from_config(const BundleConfig& c) {
         t.text_width = c.text_encoder.glove.dim;
     }
     return t;
+}
+
+std::string decoder_queries_description(const TemosArch& a) {
+    if (!a.decoder_query_film) return "";
+    std::string s = ", decoder queries modulated by the latent";
+    if (!a.decoder_query_tempo) return s;
+    s += " at a tempo it sets";
+    if (a.decoder_tempo_range != 2.0) {
+        char range[64];
+        std::snprintf(range, sizeof range, " (%.2g..%.2gx)", 1.0 / a.decoder_tempo_range, a.decoder_tempo_range);
+        s += range;
+    }
+    return s;
 }
 
 std::vector<TensorSpec> temos_expected_tensors(const TemosArch& a, bool include_text_backbone) {

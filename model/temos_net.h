@@ -36,7 +36,8 @@ struct TemosArch {
     // frequency. config.json "decoder_queries": "latent_film" (or "latent_film_tempo", below).
     bool decoder_query_film = false;
     // Not in the release, on top of decoder_query_film: the encoding is taken at positions t * r(z),
-    // a tempo r = exp(ln 2 * tanh(motiondecoder.query_tempo(z))) in 0.5..2, that Linear
+    // a tempo r = exp(ln R * tanh(motiondecoder.query_tempo(z))) in 1/R..R (R =
+    // decoder_tempo_range, 2 unless config.json says otherwise), that Linear
     // latent_dim -> 1 initialised to zero (r = 1: the film decoder). Scaling and mixing fixed
     // frequencies cannot make a cycle of another frequency hold its phase over a clip: neighbouring
     // channels' frequencies differ by a factor 10000^(2 / latent_dim) (1.155 at 128), so a stride
@@ -47,6 +48,9 @@ struct TemosArch {
     // of each periodic clip (train/losses.cpp), since through sin(t * r * w) alone it stays at 1.
     // config.json "decoder_queries": "latent_film_tempo".
     bool decoder_query_tempo = false;
+    // R above. 2 reaches cycles of 7.5..30 frames at the reference of about 15 (train/losses.cpp):
+    // walks and runs, but not a third of the Bandai Namco hand waves (3 to 7 frames per cycle).
+    double decoder_tempo_range = 2.0;
 
     // Text encoder kind: "distilbert" (the official frozen DistilBERT) or another registered kind
     // (e.g. "glove" from the training issue). text_width is the width of the backbone's per-token
@@ -59,6 +63,11 @@ struct TemosArch {
 // The architecture a bundle's config.json describes (throws InputError for sizes the network
 // cannot have, e.g. latent_dim not divisible by num_heads, activation other than gelu).
 TemosArch temos_arch_from_config(const BundleConfig& config);
+
+// The decoder's time queries in words, for summaries and training logs: "" for the release's,
+// ", decoder queries modulated by the latent" with decoder_query_film, then " at a tempo it sets"
+// with decoder_query_tempo and its range when that is not 2, e.g. " (0.2..5x)".
+std::string decoder_queries_description(const TemosArch& arch);
 
 // Every tensor of the model in state_dict order, with the checkpoint's names (float32; this is
 // the list to give check_tensors() of model/bundle.h). The sinusoidal `pe`

@@ -501,7 +501,7 @@ torch::Tensor MotionDecoderImpl::time_queries(const torch::Tensor& z, int64_t T,
 }
 
 torch::Tensor MotionDecoderImpl::log_tempo(const torch::Tensor& z) {
-    return std::log(2.0) * torch::tanh(query_tempo(z));
+    return std::log(arch.decoder_tempo_range) * torch::tanh(query_tempo(z));
 }
 
 torch::Tensor MotionDecoderImpl::tempo_positions(const torch::Tensor& z, int64_t T) {

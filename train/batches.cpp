@@ -9,7 +9,7 @@
 namespace tv::training {
 
 Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
-                   const std::vector<int>& starts, double warp_reference) {
+                   const std::vector<int>& starts, const WarpTime& warp) {
     Sample s{f, std::move(word_ids), 0, f->frames, 0.0, {}};
     std::vector<int> usable;
     for (int t : starts)
@@ -23,13 +23,15 @@ Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames
         s.frames = crop_frames;
     }
     s.cycle_frames = cycle_length_frames(starts);
-    if (warp_reference > 0 && !usable.empty())
-        s.warped_positions = tempo_warped_positions(starts, s.start, s.frames, warp_reference);
+    if (warp.reference > 0 && !usable.empty())
+        s.warped_positions = tempo_warped_positions(starts, s.start, s.frames, warp);
     return s;
 }
 
-std::vector<float> tempo_warped_positions(const std::vector<int>& starts, int start, int frames, double reference) {
-    return cycle_warped_positions(starts, start, frames, reference, std::exp(-kTempoReach), std::exp(kTempoReach));
+WarpTime warp_time(const ArchSizes& a) { return {tempo_reference_frames(a.latent), tempo_reach(a.tempo_range)}; }
+
+std::vector<float> tempo_warped_positions(const std::vector<int>& starts, int start, int frames, const WarpTime& warp) {
+    return cycle_warped_positions(starts, start, frames, warp.reference, std::exp(-warp.reach), std::exp(warp.reach));
 }
 
 Batch make_batch(const std::vector<Sample>& samples, const FeatureStats& stats, const torch::Tensor& table) {

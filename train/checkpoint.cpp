@@ -94,6 +94,7 @@ void write_glove_bundle(net::TemosNetImpl& model, const TrainOptions& o, const M
     cfg.architecture.num_layers = o.arch.layers;
     cfg.architecture.decoder_queries =
         o.arch.query_tempo ? "latent_film_tempo" : o.arch.query_film ? "latent_film" : "positional";
+    cfg.architecture.decoder_tempo_range = o.arch.tempo_range;
     cfg.architecture.dropout = o.dropout;
     cfg.text_encoder.kind = TextEncoderKind::kGlove;
     cfg.text_encoder.glove.vocab_size = table.size();
@@ -158,7 +159,8 @@ void save_checkpoint(const std::string& dir, net::TemosNet& model, torch::optim:
     state["optimizer_file"] = optimizer_file;
     state["options"] = {{"layers", o.arch.layers}, {"latent", o.arch.latent}, {"ff", o.arch.ff},
                         {"heads", o.arch.heads}, {"decoder_film", o.arch.query_film},
-                        {"decoder_tempo", o.arch.query_tempo}, {"seed", o.seed},
+                        {"decoder_tempo", o.arch.query_tempo}, {"tempo_range", o.arch.tempo_range},
+                        {"seed", o.seed},
                         {"batch", o.batch},      {"lr", o.lr}};
     state["history"] = history_json(c.history);
     write_file_atomically((fs::path(dir) / "state.json").string(), state.dump(1));
@@ -183,11 +185,12 @@ CheckpointState load_checkpoint(const std::string& dir, net::TemosNet& model, to
     const auto& a = state.at("options");
     if (a.at("layers") != o.arch.layers || a.at("latent") != o.arch.latent || a.at("ff") != o.arch.ff ||
         a.at("heads") != o.arch.heads || a.value("decoder_film", false) != o.arch.query_film ||
-        a.value("decoder_tempo", false) != o.arch.query_tempo)
+        a.value("decoder_tempo", false) != o.arch.query_tempo || a.value("tempo_range", 2.0) != o.arch.tempo_range)
         throw InputError("--resume: the checkpoint's architecture (layers " + a.at("layers").dump() + ", latent " +
                          a.at("latent").dump() + ", ff " + a.at("ff").dump() + ", heads " + a.at("heads").dump() +
                          ", decoder film " + a.value("decoder_film", nlohmann::json(false)).dump() +
                          ", decoder tempo " + a.value("decoder_tempo", nlohmann::json(false)).dump() +
+                         ", tempo range " + a.value("tempo_range", nlohmann::json(2.0)).dump() +
                          ") differs from the options");
     torch::load(model, (fs::path(dir) / state.value("model_file", std::string("model.pt"))).string());
     torch::load(optimizer, (fs::path(dir) / state.value("optimizer_file", std::string("optimizer.pt"))).string());

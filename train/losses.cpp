@@ -106,6 +106,8 @@ double tempo_reference_frames(int64_t latent_dim) {
     return best;
 }
 
+double tempo_reach(double tempo_range) { return 0.95 * std::log(tempo_range); }
+
 torch::Tensor query_positions(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z) {
     if (!b.warped_positions.defined()) return {};
     const auto tempo = model.motiondecoder->tempo_positions(z, b.valid.size(1));
@@ -193,12 +195,13 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     }
     if (model.motiondecoder->query_tempo) {
         // Both paths' tempo follows the clip's own cycle (squared error of log tempo, periodic
-        // clips only; targets kept inside the tempo's range 0.5..2). Learnt from the
+        // clips only; targets kept inside the tempo's range, tempo_reach). Learnt from the
         // reconstruction alone, through sin(t * r * w), the tempo stayed within 2 % of 1: every
         // cycle of phase error is another local minimum. Validation clips are not phase-aligned
         // and have no cycle, so the validation loss stays comparable with runs without a tempo.
         const double log_reference = std::log(tempo_reference_frames(model.motiondecoder->arch.latent_dim));
-        const auto target = (log_reference - batch.log_cycle_frames).clamp(-kTempoReach, kTempoReach);
+        const double reach = tempo_reach(model.motiondecoder->arch.decoder_tempo_range);
+        const auto target = (log_reference - batch.log_cycle_frames).clamp(-reach, reach);
         const auto error = [&](const torch::Tensor& z) {
             return ((model.motiondecoder->log_tempo(z).squeeze(1) - target).pow(2) * batch.has_cycle).sum();
         };

@@ -131,7 +131,7 @@ void on_writer(Communicator& comm, const std::string& key, const std::function<v
 // dropout, window) from the same generator, so the data order does not depend on the world size.
 std::vector<Sample> global_batch_samples(const std::vector<int>& clips, const TrainingData& d, const TrainOptions& o,
                                          std::mt19937_64& rng) {
-    const double warp_reference = o.phase_warp ? tempo_reference_frames(o.arch.latent) : 0.0;
+    const WarpTime warp = o.phase_warp ? warp_time(o.arch) : WarpTime{};
     std::vector<Sample> samples;
     for (int i : clips) {
         const DatasetClip& c = d.ds.clips[i];
@@ -140,7 +140,7 @@ std::vector<Sample> global_batch_samples(const std::vector<int>& clips, const Tr
         const std::vector<int> ids = encode_ids(d.table, random_sentence(content, c.style, PhrasingSet::kTrain, rng));
         samples.push_back(make_sample(mirror ? &c.mirrored : &c.features, drop_words(ids, o.word_dropout, rng),
                                       o.crop_frames, rng, mirror ? d.cycle_starts_mirrored[i] : d.cycle_starts[i],
-                                      warp_reference));
+                                      warp));
     }
     return samples;
 }
@@ -248,6 +248,7 @@ TemosArch make_arch(const TrainOptions& o) {
     a.num_heads = o.arch.heads;
     a.decoder_query_film = o.arch.query_film;
     a.decoder_query_tempo = o.arch.query_tempo;
+    a.decoder_tempo_range = o.arch.tempo_range;
     a.dropout = o.dropout;
     a.text_kind = "glove";
     a.text_width = kGloveDim;
@@ -336,8 +337,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     {
         std::ostringstream s;
         s << "model: layers " << o.arch.layers << ", latent " << o.arch.latent << ", ff " << o.arch.ff << ", heads "
-          << o.arch.heads << (o.arch.query_film ? ", decoder queries modulated by the latent" : "")
-          << (o.arch.query_tempo ? " at a tempo it sets" : "") << ", " << n_params
+          << o.arch.heads << decoder_queries_description(make_arch(o)) << ", " << n_params
           << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay
           << ", batch " << global_batch << (world > 1 ? " (" + world_label(world) + ")" : std::string()) << ", "
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");

@@ -36,7 +36,7 @@
 namespace tv {
 
 // The architecture `temos-viz train` takes (--layers, --latent, --ff, --heads, --decoder-film,
-// --decoder-tempo); the defaults are the paper's.
+// --decoder-tempo, --tempo-range); the defaults are the paper's.
 struct ArchSizes {
     int layers = 6;
     int latent = 256;
@@ -44,6 +44,7 @@ struct ArchSizes {
     int heads = 4;
     bool query_film = false;   // --decoder-film: TemosArch::decoder_query_film
     bool query_tempo = false;  // --decoder-tempo (with query_film): TemosArch::decoder_query_tempo
+    double tempo_range = 2.0;  // --tempo-range (with query_tempo): TemosArch::decoder_tempo_range
 };
 
 struct TrainOptions {

@@ -74,16 +74,25 @@ struct Sample {
     std::vector<float> warped_positions;
 };
 
+// The time --phase-warp decodes a periodic clip on: each cycle lasts `reference` units, and each
+// cycle's rate stays within exp(+-reach), what the decoder's tempo can take. reference 0: no warp.
+struct WarpTime {
+    double reference = 0;
+    double reach = 0;
+};
+// The warp of the model `a` describes (tempo_reference_frames, tempo_reach).
+WarpTime warp_time(const ArchSizes& a);
+
 // A whole clip, or (crop_frames > 0) a random window of at most crop_frames frames of it. With
 // `starts` (phase-aligned training), the clip or window begins at one of those frames, drawn at
 // random among those that leave at least 10 frames, and the sample's cycle length is theirs; with
-// `warp_reference` > 0 too, its frames get tempo_warped_positions (none when out of reach).
+// a `warp` too, its frames get tempo_warped_positions (none when out of reach).
 Sample make_sample(const Features* f, std::vector<int> word_ids, int crop_frames, std::mt19937_64& rng,
-                   const std::vector<int>& starts = {}, double warp_reference = 0);
+                   const std::vector<int>& starts = {}, const WarpTime& warp = {});
 
-// tv::cycle_warped_positions with each cycle `reference` units long and the rates a decoder tempo
-// can take (kTempoReach); empty for fewer than two starts or a median cycle the tempo cannot reach.
-std::vector<float> tempo_warped_positions(const std::vector<int>& starts, int start, int frames, double reference);
+// tv::cycle_warped_positions with the warp's cycle and rates; empty for fewer than two starts or a
+// median cycle the tempo cannot reach.
+std::vector<float> tempo_warped_positions(const std::vector<int>& starts, int start, int frames, const WarpTime& warp);
 
 struct Batch {
     torch::Tensor features;   // [B, T, 64] normalised, padded with 0
@@ -138,9 +147,9 @@ std::vector<int> named_clips(const MotionDataset& ds, const std::vector<std::str
 // channel nearest a walking stride (14 frames, 0.9 Hz at 12.5 fps), 14.9 frames at latent 128.
 // A cycle decoded at tempo reference / cycle then runs exactly at that channel's frequency.
 double tempo_reference_frames(int64_t latent_dim);
-// How far the tempo's targets, and the rates of --phase-warp's time, may go: |log r| <= kTempoReach,
-// inside the tempo's range 0.5..2.
-constexpr double kTempoReach = 0.95 * M_LN2;
+// How far the tempo's targets, and the rates of --phase-warp's time, may go for a tempo of range
+// 1/R..R (--tempo-range): |log r| <= 0.95 ln R, short of where the tanh saturates.
+double tempo_reach(double tempo_range);
 
 // Per dimension, std of the normalised features' frame-to-frame differences over `clips` (originals
 // and mirrors), as the reciprocal that velocity_loss multiplies by.

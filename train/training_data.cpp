@@ -106,6 +106,7 @@ void check_options(const TrainOptions& o) {
     if (o.arch.query_tempo && !o.arch.query_film) throw InputError("--decoder-tempo: needs --decoder-film");
     if (o.arch.query_tempo && !o.phase_align) throw InputError("--decoder-tempo: needs --phase-align (its cycles)");
     if (o.phase_warp && !o.arch.query_tempo) throw InputError("--phase-warp: needs --decoder-tempo (and --phase-align)");
+    if (o.arch.tempo_range != 2.0 && !o.arch.query_tempo) throw InputError("--tempo-range: needs --decoder-tempo");
 }
 
 TrainingData load_training_data(const TrainOptions& o, const std::function<void(const std::string&)>& log) {
@@ -144,10 +145,10 @@ TrainingData load_training_data(const TrainOptions& o, const std::function<void(
         log("phase alignment: " + std::to_string(aligned) + " of " + std::to_string(d.train_clips.size()) +
             " training clips walk, run or wave; they start at one point of their cycle");
         if (o.phase_warp) {
-            const double reference = tempo_reference_frames(o.arch.latent);
+            const WarpTime warp = warp_time(o.arch);
             const size_t warped = std::count_if(d.train_clips.begin(), d.train_clips.end(), [&](int i) {
                 const auto& starts = d.cycle_starts[i];
-                return !starts.empty() && !tempo_warped_positions(starts, starts.front(), 1, reference).empty();
+                return !starts.empty() && !tempo_warped_positions(starts, starts.front(), 1, warp).empty();
             });
             log("phase warp: " + std::to_string(warped) + " of them are decoded on their cycle-warped time in "
                 "training (the others have a single cycle start or cycles beyond the tempo's reach)");
@@ -184,6 +185,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
         clips.push_back(d.ds.clips[i].name + ":" + std::to_string(d.ds.clips[i].features.frames));
     return {{"--layers", o.arch.layers}, {"--latent", o.arch.latent}, {"--ff", o.arch.ff}, {"--heads", o.arch.heads},
             {"--decoder-film", o.arch.query_film}, {"--decoder-tempo", o.arch.query_tempo},
+            {"--tempo-range", o.arch.tempo_range},
             {"--dropout", o.dropout}, {"--batch", o.batch}, {"--lr", o.lr},
             {"--seed", o.seed},
             {"--epochs", o.epochs}, {"--text-weight", o.text_rec_weight}, {"--kl-weight", o.kl_weight},

@@ -92,6 +92,10 @@ TEST(Bundle, ConfigRoundTripsExactly) {
     f.architecture.decoder_queries = "latent_film_tempo";
     EXPECT_EQ(tv::parse_bundle_config(tv::bundle_config_to_json(f), "mem").architecture.decoder_queries,
               "latent_film_tempo");
+    EXPECT_EQ(tv::parse_bundle_config(tv::bundle_config_to_json(f), "mem").architecture.decoder_tempo_range, 2.0);
+    f.architecture.decoder_tempo_range = 5.0;
+    const tv::BundleConfig wide = tv::parse_bundle_config(tv::bundle_config_to_json(f), "mem");
+    EXPECT_EQ(wide.architecture.decoder_tempo_range, 5.0);
     // Bundles written before the field existed have the release's decoder.
     EXPECT_EQ(tv::parse_bundle_config(edited([](json& j) { j["architecture"].erase("decoder_queries"); }), "m")
                   .architecture.decoder_queries,
@@ -112,6 +116,8 @@ TEST(Bundle, ConfigErrorsNameTheField) {
     EXPECT_HAS(parse_error([](json& j) { j["architecture"]["decoder_queries"] = "film"; }),
                "field 'architecture.decoder_queries': \"film\" is not one of \"positional\", \"latent_film\", "
                "\"latent_film_tempo\"");
+    EXPECT_HAS(parse_error([](json& j) { j["architecture"]["decoder_tempo_range"] = 0.5; }),
+               "field 'architecture.decoder_tempo_range': 0.500000 is outside");
     EXPECT_HAS(parse_error([](json& j) { j["architecture"]["dropout"] = 1.5; }),
                "field 'architecture.dropout'");
     EXPECT_HAS(parse_error([](json& j) { j["text_encoder"]["kind"] = "clip"; }),

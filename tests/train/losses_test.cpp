@@ -142,6 +142,41 @@ TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
     EXPECT_LT(model->motiondecoder->query_tempo->bias.grad().item<double>(), 0.0);
 }
 
+TEST(Losses, AWiderTempoRangeReachesFasterCycles) {
+    // Cycles of 4 frames (a fast hand wave): against a reference of 12, rate 3, beyond the range
+    // 1/2..2 but inside 1/5..5, both for the warp and for the tempo's target.
+    Features periodic = make_features(40);
+    const std::vector<int> starts = {2, 6, 10, 14, 18, 22, 26, 30};
+    EXPECT_TRUE(tempo_warped_positions(starts, 2, 20, {12.0, tempo_reach(2.0)}).empty());
+    const auto wide = tempo_warped_positions(starts, 2, 20, {12.0, tempo_reach(5.0)});
+    ASSERT_EQ(wide.size(), 20u);
+    EXPECT_FLOAT_EQ(wide[4], 12.0f);  // the next start, one reference cycle on
+    EXPECT_FLOAT_EQ(wide[8], 24.0f);
+
+    std::mt19937_64 rng(1);
+    FeatureStats stats;
+    stats.std.fill(1.0f);
+    const Shard shard = make_shard({make_sample(&periodic, {1}, 0, rng, starts)}, 0, 1, stats,
+                                   torch::randn({4, kGloveDim}), 16, 3);
+    const double wanted = std::log(tempo_reference_frames(16) / 4.0);  // 1.61
+    for (const double range : {2.0, 5.0}) {
+        TemosArch arch = tiny_glove_arch();
+        arch.decoder_query_film = arch.decoder_query_tempo = true;
+        arch.decoder_tempo_range = range;
+        net::TemosNet model(arch);
+        // The target stops where the range does (0.95 ln R); at tempo 1 both paths miss by all of it.
+        const double target = std::min(wanted, tempo_reach(range));
+        EXPECT_NEAR(compute_losses(*model, shard, TrainOptions{}, {}).tempo.item<double>(), 2 * target * target, 1e-5)
+            << "range " << range;
+        // The tempo itself saturates at R.
+        torch::NoGradGuard no_grad;
+        model->motiondecoder->query_tempo->bias.fill_(20.0);
+        EXPECT_NEAR(torch::exp(model->motiondecoder->log_tempo(torch::zeros({1, arch.latent_dim}))).item<double>(), range,
+                    1e-4);
+    }
+    EXPECT_NEAR(tempo_reach(5.0), 0.95 * std::log(5.0), 1e-12);
+}
+
 TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
     TemosArch arch = tiny_glove_arch();
     arch.decoder_query_film = arch.decoder_query_tempo = true;
@@ -151,7 +186,7 @@ TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
     Features periodic = make_features(60), still = make_features(30);
     std::mt19937_64 rng(1);
     const std::vector<int> starts = {4, 14, 28, 40};  // cycles of 10, 14, 12 frames
-    const Sample warped = make_sample(&periodic, {1}, 0, rng, starts, 12.0);
+    const Sample warped = make_sample(&periodic, {1}, 0, rng, starts, {12.0, tempo_reach(2.0)});
     ASSERT_EQ(warped.warped_positions.size(), static_cast<size_t>(warped.frames));
     // The next cycle start is 12 units (one reference cycle) after the window's first frame; after
     // the last start, time runs at the median cycle's rate, 1 unit per frame.
@@ -161,11 +196,11 @@ TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
     else
         EXPECT_FLOAT_EQ(warped.warped_positions[10], 10.0f);
     EXPECT_TRUE(make_sample(&periodic, {1}, 0, rng, starts).warped_positions.empty()) << "no reference, no warp";
-    EXPECT_TRUE(make_sample(&still, {1}, 0, rng, {}, 12.0).warped_positions.empty()) << "no cycle, no warp";
+    EXPECT_TRUE(make_sample(&still, {1}, 0, rng, {}, {12.0, tempo_reach(2.0)}).warped_positions.empty()) << "no cycle, no warp";
 
     FeatureStats stats;
     stats.std.fill(1.0f);
-    const Batch batch = make_batch({warped, make_sample(&still, {2}, 0, rng, {}, 12.0)}, stats, torch::randn({4, kGloveDim}));
+    const Batch batch = make_batch({warped, make_sample(&still, {2}, 0, rng, {}, {12.0, tempo_reach(2.0)})}, stats, torch::randn({4, kGloveDim}));
     ASSERT_TRUE(batch.has_warp.defined());
     EXPECT_TRUE(batch.has_warp[0].item<bool>());
     EXPECT_FALSE(batch.has_warp[1].item<bool>());
@@ -192,12 +227,12 @@ TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
     EXPECT_FALSE(query_positions(*model, unwarped, z.slice(0, 0, 1)).defined());
     // The losses follow: the same clips with and without the warp reconstruct differently.
     std::mt19937_64 a(5), b(5);
-    const auto shard_of = [&](std::mt19937_64& r, double reference) {
-        return make_shard({make_sample(&periodic, {1}, 0, r, starts, reference), make_sample(&still, {2}, 0, r)}, 0, 1,
+    const auto shard_of = [&](std::mt19937_64& r, const WarpTime& warp) {
+        return make_shard({make_sample(&periodic, {1}, 0, r, starts, warp), make_sample(&still, {2}, 0, r)}, 0, 1,
                           stats, torch::randn({4, kGloveDim}), arch.latent_dim, 3);
     };
-    const Losses with_warp = compute_losses(*model, shard_of(a, 12.0), TrainOptions{}, {});
-    const Losses without = compute_losses(*model, shard_of(b, 0.0), TrainOptions{}, {});
+    const Losses with_warp = compute_losses(*model, shard_of(a, {12.0, tempo_reach(2.0)}), TrainOptions{}, {});
+    const Losses without = compute_losses(*model, shard_of(b, {}), TrainOptions{}, {});
     EXPECT_NE(with_warp.rec_motion.item<double>(), without.rec_motion.item<double>());
 }
 

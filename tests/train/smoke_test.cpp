@@ -96,11 +96,16 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("decoder queries modulated by the latent at a tempo it sets"), std::string::npos) << log;
     EXPECT_EQ(log.find("phase alignment: 0 of"), std::string::npos) << log;  // there are cycles to teach
     EXPECT_EQ(log.find("phase warp: "), std::string::npos) << log;
-    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --phase-warp --init " + tempo + " --out " +
-                                    dir + "/warp",
+    // The warp on a wider tempo, continued from the tempo of range 2.
+    const std::string warp = dir + "/warp";
+    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --tempo-range 5 --phase-align --phase-warp --init " + tempo +
+                                    " --out " + warp,
                                 &log),
               0)
         << log;
+    EXPECT_NE(log.find("at a tempo it sets (0.2..5x)"), std::string::npos) << log;
+    EXPECT_EQ(Temos::load(warp)->config().architecture.decoder_tempo_range, 5.0);
+    EXPECT_EQ(Temos::load(tempo)->config().architecture.decoder_tempo_range, 2.0);
     EXPECT_NE(log.find("phase warp: "), std::string::npos) << log;
     EXPECT_EQ(log.find("phase warp: 0 of"), std::string::npos) << log;
     EXPECT_EQ(log.find(" tempo 0.0000)"), std::string::npos) << log;
@@ -112,12 +117,14 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("--decoder-tempo: needs --phase-align"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --phase-align --phase-warp --out " + dir + "/nowarp", &log), 2) << log;
     EXPECT_NE(log.find("--phase-warp: needs --decoder-tempo"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --tempo-range 5 --out " + dir + "/norange", &log), 2) << log;
+    EXPECT_NE(log.find("--tempo-range: needs --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --init " + tempo + " --out " + dir + "/untempo", &log), 2) << log;
     EXPECT_NE(log.find("has a decoder tempo: add --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(cmd + " --init " + film + " --out " + dir + "/unfilm", &log), 2) << log;
     EXPECT_NE(log.find("has a latent-modulated decoder: add --decoder-film"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --resume --out " + out, &log), 2) << log;
-    EXPECT_NE(log.find("decoder film false, decoder tempo false) differs from the options"), std::string::npos) << log;
+    EXPECT_NE(log.find("decoder film false, decoder tempo false, tempo range 2.0) differs from the options"), std::string::npos) << log;
 
     // The evaluation runs on it and prints the table; with --fact 0 every sample is the mean, so the
     // samples of a text do not differ.

@@ -398,7 +398,7 @@ std::map<std::string, TextEncoderKindHooks>& kinds() {
         {"distilbert", TextEncoderKindHooks{[](const TemosArch& a) -> std::shared_ptr<TextBackboneImpl> {
                                                 return std::make_shared<DistilBertImpl>(a.bert);
                                             },
-                                            make_wordpiece_tokenizer}}};
+                                            make_wordpiece_tokenizer, nullptr}}};  // no files beyond the weights
     return k;
 }
 }  // namespace

@@ -39,6 +39,13 @@ void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
         throw InputError("--init: " + o.init_from + " has a latent-modulated decoder: add --decoder-film");
     if (!o.arch.query_tempo && has_tempo)
         throw InputError("--init: " + o.init_from + " has a decoder tempo: add --decoder-tempo");
+    if (has_tempo && bundle_arch.decoder_tempo_range != o.arch.tempo_range) {
+        // The same weights at another range play another tempo: not the bundle's function.
+        std::ostringstream range;
+        range << bundle_arch.decoder_tempo_range;
+        throw InputError("--init: " + o.init_from + " has a tempo range of " + range.str() + ": add --tempo-range " +
+                         range.str());
+    }
     for (auto& p : model.named_parameters(true)) {
         // Adding --decoder-film or --decoder-tempo to a bundle without it keeps the new module's
         // zero initialisation: training starts from exactly the bundle's function.

@@ -96,10 +96,9 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("decoder queries modulated by the latent at a tempo it sets"), std::string::npos) << log;
     EXPECT_EQ(log.find("phase alignment: 0 of"), std::string::npos) << log;  // there are cycles to teach
     EXPECT_EQ(log.find("phase warp: "), std::string::npos) << log;
-    // The warp on a wider tempo, continued from the tempo of range 2.
+    // The warp on a wider tempo (from scratch: a bundle's tempo keeps its range).
     const std::string warp = dir + "/warp";
-    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --tempo-range 5 --phase-align --phase-warp --init " + tempo +
-                                    " --out " + warp,
+    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --tempo-range 5 --phase-align --phase-warp --out " + warp,
                                 &log),
               0)
         << log;
@@ -119,6 +118,11 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("--phase-warp: needs --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --tempo-range 5 --out " + dir + "/norange", &log), 2) << log;
     EXPECT_NE(log.find("--tempo-range: needs --decoder-tempo"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + warp + " --out " + dir + "/rerange",
+                                &log),
+              2)
+        << log;
+    EXPECT_NE(log.find("has a tempo range of 5: add --tempo-range 5"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --init " + tempo + " --out " + dir + "/untempo", &log), 2) << log;
     EXPECT_NE(log.find("has a decoder tempo: add --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(cmd + " --init " + film + " --out " + dir + "/unfilm", &log), 2) << log;

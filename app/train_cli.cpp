@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "app/model_commands.h"
+#include "model/bundle.h"
 #include "model/default_model.h"
 #include "train/distributed.h"
 #include "train/eval.h"
@@ -36,9 +37,9 @@ const char* kTrainUsage =
     "                      release; a cycle's phase can follow the latent: see the model card)\n"
     "  --decoder-tempo     with --decoder-film --phase-align: the latent also sets the tempo at which\n"
     "                      the time queries run, taught each clip's cycle length (not in the release)\n"
-    "  --tempo-range R     with --decoder-tempo: the tempo spans 1/R..R (default 2: cycles of 8 to 28\n"
-    "                      frames; 5 reaches the fastest hand waves, 3-frame cycles; --init needs the\n"
-    "                      bundle's own)\n"
+    "  --tempo-range R     with --decoder-tempo: the tempo spans 1/R..R (default 2: at --latent 128\n"
+    "                      cycles of 7.7 to 29 frames; 5 reaches 3.2 frames, the fastest hand waves;\n"
+    "                      --init and --resume need the bundle's own)\n"
     "  --batch B           batch size (default 32)      --lr X   learning rate (default 1e-4)\n"
     "  --word-dropout P    drop each word of a training sentence with probability P, keeping at least\n"
     "                      one (default 0, as the paper; the default model used 0.1 in its last phase)\n"
@@ -345,7 +346,8 @@ int run_train(const std::vector<std::string>& args) {
         } else if (a == "--decoder-tempo") {
             o.arch.query_tempo = true;
         } else if (a == "--tempo-range") {
-            o.arch.tempo_range = r.real(a, 1.1, 64.0);
+            o.arch.tempo_range =
+                r.real(a, ArchitectureConfig::kDecoderTempoRangeMin, ArchitectureConfig::kDecoderTempoRangeMax);
         } else if (a == "--batch") {
             o.batch = static_cast<int>(r.integer(a, 1, 4096));
         } else if (a == "--lr") {

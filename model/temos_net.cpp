@@ -107,7 +107,7 @@ std::string decoder_queries_description(const TemosArch& a) {
     s += " at a tempo it sets";
     if (a.decoder_tempo_range != 2.0) {
         char range[64];
-        std::snprintf(range, sizeof range, " (%.2g..%.2gx)", 1.0 / a.decoder_tempo_range, a.decoder_tempo_range);
+        std::snprintf(range, sizeof range, " (%.3g..%.3gx)", 1.0 / a.decoder_tempo_range, a.decoder_tempo_range);
         s += range;
     }
     return s;

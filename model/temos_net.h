@@ -48,8 +48,9 @@ struct TemosArch {
     // of each periodic clip (train/losses.cpp), since through sin(t * r * w) alone it stays at 1.
     // config.json "decoder_queries": "latent_film_tempo".
     bool decoder_query_tempo = false;
-    // R above. 2 reaches cycles of 7.5..30 frames at the reference of about 15 (train/losses.cpp):
-    // walks and runs, but not a third of the Bandai Namco hand waves (3 to 7 frames per cycle).
+    // R above. Training keeps the tempo within exp(+-0.95 ln R) (train/losses.cpp): at R = 2 and
+    // latent 128 (a reference cycle of 14.9 frames) cycles of 7.7..29 frames, walks and runs but
+    // not a third of the Bandai Namco hand waves (3 to 7 frames per cycle); R = 5 reaches 3.2.
     double decoder_tempo_range = 2.0;
 
     // Text encoder kind: "distilbert" (the official frozen DistilBERT) or another registered kind

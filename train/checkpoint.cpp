@@ -41,10 +41,8 @@ void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
         throw InputError("--init: " + o.init_from + " has a decoder tempo: add --decoder-tempo");
     if (has_tempo && bundle_arch.decoder_tempo_range != o.arch.tempo_range) {
         // The same weights at another range play another tempo: not the bundle's function.
-        std::ostringstream range;
-        range << bundle_arch.decoder_tempo_range;
-        throw InputError("--init: " + o.init_from + " has a tempo range of " + range.str() + ": add --tempo-range " +
-                         range.str());
+        const std::string range = nlohmann::json(bundle_arch.decoder_tempo_range).dump();
+        throw InputError("--init: " + o.init_from + " has a tempo range of " + range + ": add --tempo-range " + range);
     }
     for (auto& p : model.named_parameters(true)) {
         // Adding --decoder-film or --decoder-tempo to a bundle without it keeps the new module's

@@ -96,6 +96,13 @@ TEST(Bundle, ConfigRoundTripsExactly) {
     f.architecture.decoder_tempo_range = 5.0;
     const tv::BundleConfig wide = tv::parse_bundle_config(tv::bundle_config_to_json(f), "mem");
     EXPECT_EQ(wide.architecture.decoder_tempo_range, 5.0);
+    // Tempo bundles written before the range existed have the range they were trained with, 2.
+    const std::string old_tempo = [&] {
+        json j = json::parse(tv::bundle_config_to_json(f));
+        j["architecture"].erase("decoder_tempo_range");
+        return j.dump();
+    }();
+    EXPECT_EQ(tv::parse_bundle_config(old_tempo, "mem").architecture.decoder_tempo_range, 2.0);
     // Bundles written before the field existed have the release's decoder.
     EXPECT_EQ(tv::parse_bundle_config(edited([](json& j) { j["architecture"].erase("decoder_queries"); }), "m")
                   .architecture.decoder_queries,

@@ -143,29 +143,33 @@ TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
 }
 
 TEST(Losses, AWiderTempoRangeReachesFasterCycles) {
-    // Cycles of 4 frames (a fast hand wave): against a reference of 12, rate 3, beyond the range
-    // 1/2..2 but inside 1/5..5, both for the warp and for the tempo's target.
+    // Cycles of 5 frames (a fast hand wave). Warped against a reference of 12 they need rate 2.4,
+    // beyond the range 1/2..2 (at most exp(0.95 ln 2) = 1.93) but inside 1/5..5 (4.6).
     Features periodic = make_features(40);
-    const std::vector<int> starts = {2, 6, 10, 14, 18, 22, 26, 30};
+    const std::vector<int> starts = {2, 7, 12, 17, 22, 27, 32};
     EXPECT_TRUE(tempo_warped_positions(starts, 2, 20, {12.0, tempo_reach(2.0)}).empty());
     const auto wide = tempo_warped_positions(starts, 2, 20, {12.0, tempo_reach(5.0)});
     ASSERT_EQ(wide.size(), 20u);
-    EXPECT_FLOAT_EQ(wide[4], 12.0f);  // the next start, one reference cycle on
-    EXPECT_FLOAT_EQ(wide[8], 24.0f);
+    EXPECT_FLOAT_EQ(wide[5], 12.0f);  // the next start, one reference cycle on
+    EXPECT_FLOAT_EQ(wide[10], 24.0f);
 
     std::mt19937_64 rng(1);
     FeatureStats stats;
     stats.std.fill(1.0f);
     const Shard shard = make_shard({make_sample(&periodic, {1}, 0, rng, starts)}, 0, 1, stats,
                                    torch::randn({4, kGloveDim}), 16, 3);
-    const double wanted = std::log(tempo_reference_frames(16) / 4.0);  // 1.61
+    // The tempo's target, log(19.9 / 5) = 1.38: clamped to 0.95 ln 2 = 0.66 at range 2, reached
+    // at range 5 (0.95 ln 5 = 1.53).
+    const double wanted = std::log(tempo_reference_frames(16) / 5.0);
+    ASSERT_GT(wanted, tempo_reach(2.0));
+    ASSERT_LT(wanted, tempo_reach(5.0));
     for (const double range : {2.0, 5.0}) {
         TemosArch arch = tiny_glove_arch();
         arch.decoder_query_film = arch.decoder_query_tempo = true;
         arch.decoder_tempo_range = range;
         net::TemosNet model(arch);
-        // The target stops where the range does (0.95 ln R); at tempo 1 both paths miss by all of it.
-        const double target = std::min(wanted, tempo_reach(range));
+        // At tempo 1 (the zero-initialised start) both paths miss by the whole target.
+        const double target = range == 2.0 ? tempo_reach(2.0) : wanted;
         EXPECT_NEAR(compute_losses(*model, shard, TrainOptions{}, {}).tempo.item<double>(), 2 * target * target, 1e-5)
             << "range " << range;
         // The tempo itself saturates at R.

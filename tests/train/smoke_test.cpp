@@ -104,6 +104,7 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
         << log;
     EXPECT_NE(log.find("at a tempo it sets (0.2..5x)"), std::string::npos) << log;
     EXPECT_EQ(Temos::load(warp)->config().architecture.decoder_tempo_range, 5.0);
+    EXPECT_EQ(Temos::load(warp)->generate("a person waves the left hand", GenerateOptions{}).motions.size(), 1u);
     EXPECT_EQ(Temos::load(tempo)->config().architecture.decoder_tempo_range, 2.0);
     EXPECT_NE(log.find("phase warp: "), std::string::npos) << log;
     EXPECT_EQ(log.find("phase warp: 0 of"), std::string::npos) << log;
@@ -122,7 +123,7 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
                                 &log),
               2)
         << log;
-    EXPECT_NE(log.find("has a tempo range of 5: add --tempo-range 5"), std::string::npos) << log;
+    EXPECT_NE(log.find("has a tempo range of 5.0: add --tempo-range 5.0"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --init " + tempo + " --out " + dir + "/untempo", &log), 2) << log;
     EXPECT_NE(log.find("has a decoder tempo: add --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(cmd + " --init " + film + " --out " + dir + "/unfilm", &log), 2) << log;

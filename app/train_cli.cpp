@@ -430,7 +430,8 @@ int run_train(const std::vector<std::string>& args) {
     }
     if (bench) return run_train_bench(o);
     if (bench_scaling) {
-        std::vector<std::string> arch_args = select_flags(args, {"--layers", "--latent", "--ff", "--heads", "--tempo-range"}, true);
+        std::vector<std::string> arch_args =
+            select_flags(args, {"--layers", "--latent", "--ff", "--heads", "--tempo-range"}, true);
         if (o.arch.query_film) arch_args.push_back("--decoder-film");
         if (o.arch.query_tempo) arch_args.push_back("--decoder-tempo");
         return run_train_bench_scaling(o, arch_args);

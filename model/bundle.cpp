@@ -171,8 +171,9 @@ BundleConfig parse_bundle_config(const std::string& json_text, const std::string
     arch.max_frames = a.integer("max_frames", 1, 1 << 20);
     if (a.has("decoder_queries"))
         arch.decoder_queries = a.choice("decoder_queries", {"positional", "latent_film", "latent_film_tempo"});
-    if (a.has("decoder_tempo_range")) arch.decoder_tempo_range = a.number("decoder_tempo_range", ArchitectureConfig::kDecoderTempoRangeMin,
-                                                                       ArchitectureConfig::kDecoderTempoRangeMax);
+    if (a.has("decoder_tempo_range"))
+        arch.decoder_tempo_range = a.number("decoder_tempo_range", ArchitectureConfig::kDecoderTempoRangeMin,
+                                            ArchitectureConfig::kDecoderTempoRangeMax);
     if (arch.latent_dim % arch.num_heads != 0)
         a.fail("num_heads", std::to_string(arch.num_heads) + " does not divide latent_dim " +
                                 std::to_string(arch.latent_dim));

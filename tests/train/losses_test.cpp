@@ -175,8 +175,8 @@ TEST(Losses, AWiderTempoRangeReachesFasterCycles) {
         // The tempo itself saturates at R.
         torch::NoGradGuard no_grad;
         model->motiondecoder->query_tempo->bias.fill_(20.0);
-        EXPECT_NEAR(torch::exp(model->motiondecoder->log_tempo(torch::zeros({1, arch.latent_dim}))).item<double>(), range,
-                    1e-4);
+        const auto tempo = torch::exp(model->motiondecoder->log_tempo(torch::zeros({1, arch.latent_dim})));
+        EXPECT_NEAR(tempo.item<double>(), range, 1e-4);
     }
     EXPECT_NEAR(tempo_reach(5.0), 0.95 * std::log(5.0), 1e-12);
 }
@@ -200,11 +200,13 @@ TEST(Losses, PhaseWarpDecodesPeriodicClipsOnTheirOwnTime) {
     else
         EXPECT_FLOAT_EQ(warped.warped_positions[10], 10.0f);
     EXPECT_TRUE(make_sample(&periodic, {1}, 0, rng, starts).warped_positions.empty()) << "no reference, no warp";
-    EXPECT_TRUE(make_sample(&still, {1}, 0, rng, {}, {12.0, tempo_reach(2.0)}).warped_positions.empty()) << "no cycle, no warp";
+    EXPECT_TRUE(make_sample(&still, {1}, 0, rng, {}, {12.0, tempo_reach(2.0)}).warped_positions.empty())
+        << "no cycle, no warp";
 
     FeatureStats stats;
     stats.std.fill(1.0f);
-    const Batch batch = make_batch({warped, make_sample(&still, {2}, 0, rng, {}, {12.0, tempo_reach(2.0)})}, stats, torch::randn({4, kGloveDim}));
+    const Batch batch = make_batch({warped, make_sample(&still, {2}, 0, rng, {}, {12.0, tempo_reach(2.0)})}, stats,
+                                   torch::randn({4, kGloveDim}));
     ASSERT_TRUE(batch.has_warp.defined());
     EXPECT_TRUE(batch.has_warp[0].item<bool>());
     EXPECT_FALSE(batch.has_warp[1].item<bool>());

@@ -119,9 +119,9 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("--phase-warp: needs --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --tempo-range 5 --out " + dir + "/norange", &log), 2) << log;
     EXPECT_NE(log.find("--tempo-range: needs --decoder-tempo"), std::string::npos) << log;
-    EXPECT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + warp + " --out " + dir + "/rerange",
-                                &log),
-              2)
+    EXPECT_EQ(
+        test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + warp + " --out " + dir + "/rerange", &log),
+        2)
         << log;
     EXPECT_NE(log.find("has a tempo range of 5.0: add --tempo-range 5.0"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --init " + tempo + " --out " + dir + "/untempo", &log), 2) << log;
@@ -129,7 +129,9 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_EQ(test::run_command(cmd + " --init " + film + " --out " + dir + "/unfilm", &log), 2) << log;
     EXPECT_NE(log.find("has a latent-modulated decoder: add --decoder-film"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --resume --out " + out, &log), 2) << log;
-    EXPECT_NE(log.find("decoder film false, decoder tempo false, tempo range 2.0) differs from the options"), std::string::npos) << log;
+    EXPECT_NE(log.find("decoder film false, decoder tempo false, tempo range 2.0) differs from the options"),
+              std::string::npos)
+        << log;
 
     // The evaluation runs on it and prints the table; with --fact 0 every sample is the mean, so the
     // samples of a text do not differ.

@@ -69,10 +69,10 @@ struct ArchitectureConfig {
     // config.json; absent means "positional".
     std::string decoder_queries = "positional";
     // With "latent_film_tempo": the tempo's range is 1/R..R (model/temos_net.h), R within
-    // kDecoderTempoRangeMin..Max. Optional in config.json; absent means 2, the range of the
-    // bundles written before the field existed.
-    double decoder_tempo_range = 2.0;
-    static constexpr double kDecoderTempoRangeMin = 1.1, kDecoderTempoRangeMax = 64.0;
+    // kDecoderTempoRangeMin..Max. Optional in config.json; absent means kDecoderTempoRangeDefault,
+    // 2, the range of the bundles written before the field existed.
+    static constexpr double kDecoderTempoRangeDefault = 2.0, kDecoderTempoRangeMin = 1.1, kDecoderTempoRangeMax = 64.0;
+    double decoder_tempo_range = kDecoderTempoRangeDefault;
 };
 
 // The text encoder kind is an enumerated string in config.json ("distilbert", "glove").

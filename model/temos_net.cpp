@@ -105,7 +105,7 @@ std::string decoder_queries_description(const TemosArch& a) {
     std::string s = ", decoder queries modulated by the latent";
     if (!a.decoder_query_tempo) return s;
     s += " at a tempo it sets";
-    if (a.decoder_tempo_range != 2.0) {
+    if (a.decoder_tempo_range != ArchitectureConfig::kDecoderTempoRangeDefault) {
         char range[64];
         std::snprintf(range, sizeof range, " (%.3g..%.3gx)", 1.0 / a.decoder_tempo_range, a.decoder_tempo_range);
         s += range;

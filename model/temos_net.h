@@ -51,7 +51,7 @@ struct TemosArch {
     // R above. Training keeps the tempo within exp(+-0.95 ln R) (train/losses.cpp): at R = 2 and
     // latent 128 (a reference cycle of 14.9 frames) cycles of 7.7..29 frames, walks and runs but
     // not a third of the Bandai Namco hand waves (3 to 7 frames per cycle); R = 5 reaches 3.2.
-    double decoder_tempo_range = 2.0;
+    double decoder_tempo_range = ArchitectureConfig::kDecoderTempoRangeDefault;
 
     // Text encoder kind: "distilbert" (the official frozen DistilBERT) or another registered kind
     // (e.g. "glove" from the training issue). text_width is the width of the backbone's per-token

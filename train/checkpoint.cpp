@@ -188,14 +188,15 @@ CheckpointState load_checkpoint(const std::string& dir, net::TemosNet& model, to
         throw InputError(state_path.string() + ": not a training state (" + e.what() + ")");
     }
     const auto& a = state.at("options");
+    const double tempo_range = a.value("tempo_range", ArchitectureConfig::kDecoderTempoRangeDefault);
     if (a.at("layers") != o.arch.layers || a.at("latent") != o.arch.latent || a.at("ff") != o.arch.ff ||
         a.at("heads") != o.arch.heads || a.value("decoder_film", false) != o.arch.query_film ||
-        a.value("decoder_tempo", false) != o.arch.query_tempo || a.value("tempo_range", 2.0) != o.arch.tempo_range)
+        a.value("decoder_tempo", false) != o.arch.query_tempo || tempo_range != o.arch.tempo_range)
         throw InputError("--resume: the checkpoint's architecture (layers " + a.at("layers").dump() + ", latent " +
                          a.at("latent").dump() + ", ff " + a.at("ff").dump() + ", heads " + a.at("heads").dump() +
                          ", decoder film " + a.value("decoder_film", nlohmann::json(false)).dump() +
                          ", decoder tempo " + a.value("decoder_tempo", nlohmann::json(false)).dump() +
-                         ", tempo range " + a.value("tempo_range", nlohmann::json(2.0)).dump() +
+                         ", tempo range " + nlohmann::json(tempo_range).dump() +
                          ") differs from the options");
     torch::load(model, (fs::path(dir) / state.value("model_file", std::string("model.pt"))).string());
     torch::load(optimizer, (fs::path(dir) / state.value("optimizer_file", std::string("optimizer.pt"))).string());

@@ -297,7 +297,8 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
 
     // Model and optimiser; rank 0 loads --init or --resume, and its weights go to every rank.
     net::register_glove_backbone();
-    net::TemosNet model(make_arch(o));
+    const TemosArch arch = make_arch(o);
+    net::TemosNet model(arch);
     net::set_glove_table(*model->textencoder->text_model, d.table);
     std::vector<torch::Tensor> params;
     long long n_params = 0;
@@ -337,7 +338,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     {
         std::ostringstream s;
         s << "model: layers " << o.arch.layers << ", latent " << o.arch.latent << ", ff " << o.arch.ff << ", heads "
-          << o.arch.heads << decoder_queries_description(make_arch(o)) << ", " << n_params
+          << o.arch.heads << decoder_queries_description(arch) << ", " << n_params
           << " trainable parameters; AdamW lr " << o.lr << " wd " << o.weight_decay
           << ", batch " << global_batch << (world > 1 ? " (" + world_label(world) + ")" : std::string()) << ", "
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");

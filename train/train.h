@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "model/bundle.h"
 #include "train/dataset.h"
 #include "train/distributed.h"
 
@@ -44,7 +45,8 @@ struct ArchSizes {
     int heads = 4;
     bool query_film = false;   // --decoder-film: TemosArch::decoder_query_film
     bool query_tempo = false;  // --decoder-tempo (with query_film): TemosArch::decoder_query_tempo
-    double tempo_range = 2.0;  // --tempo-range (with query_tempo): TemosArch::decoder_tempo_range
+    // --tempo-range (with query_tempo): TemosArch::decoder_tempo_range
+    double tempo_range = ArchitectureConfig::kDecoderTempoRangeDefault;
 };
 
 struct TrainOptions {

@@ -106,7 +106,8 @@ void check_options(const TrainOptions& o) {
     if (o.arch.query_tempo && !o.arch.query_film) throw InputError("--decoder-tempo: needs --decoder-film");
     if (o.arch.query_tempo && !o.phase_align) throw InputError("--decoder-tempo: needs --phase-align (its cycles)");
     if (o.phase_warp && !o.arch.query_tempo) throw InputError("--phase-warp: needs --decoder-tempo (and --phase-align)");
-    if (o.arch.tempo_range != 2.0 && !o.arch.query_tempo) throw InputError("--tempo-range: needs --decoder-tempo");
+    if (o.arch.tempo_range != ArchitectureConfig::kDecoderTempoRangeDefault && !o.arch.query_tempo)
+        throw InputError("--tempo-range: needs --decoder-tempo");
 }
 
 TrainingData load_training_data(const TrainOptions& o, const std::function<void(const std::string&)>& log) {

@@ -25,6 +25,17 @@ double limb_speed(const Motion& m) {
     return sum / ((T - 1) * static_cast<double>(kLimbEndJoints.size())) * m.fps;
 }
 
+double root_speed(const Motion& m) {
+    const int T = m.frames();
+    if (T < 2) return 0.0;
+    double sum = 0.0;
+    for (int t = 0; t + 1 < T; ++t) {
+        const glm::dvec3 step = glm::dvec3(m.at(t + 1, kRoot)) - glm::dvec3(m.at(t, kRoot));
+        sum += std::hypot(step.x, step.z);
+    }
+    return sum / (T - 1) * m.fps;
+}
+
 double flexion_deg(const glm::dvec3& hip, const glm::dvec3& knee, const glm::dvec3& ankle) {
     const glm::dvec3 thigh = knee - hip, shank = ankle - knee;
     const double n = glm::length(thigh) * glm::length(shank);
@@ -40,6 +51,7 @@ BodyStats body_stats(const Motion& m) {
     const int T = m.frames();
     if (T == 0) return s;
     s.limb_speed = limb_speed(m);
+    s.root_speed = root_speed(m);
     double knees = 0.0;
     std::vector<double> heights(static_cast<size_t>(T));
     const double floor = soft_min_floor(m);

@@ -11,6 +11,8 @@
 //                  (hip -> knee) and the shank (knee -> ankle): 0 for a straight leg.
 //   pelvis height  median over frames of the root joint's height above the floor (the soft minimum
 //                  of the foot joints, as the feature transform measures it).
+//   root speed     mean speed, units per second, of the root joint across the floor (x and z): how
+//                  fast the body travels, whatever its limbs do (real walks about 1,000-1,500).
 #pragma once
 
 #include <array>
@@ -26,9 +28,10 @@ struct BodyStats {
     double limb_speed = 0;       // units / s
     double knee_flexion_deg = 0; // degrees
     double pelvis_height = 0;    // units
+    double root_speed = 0;       // units / s, across the floor
 };
 
-// The three measures of one motion (at its own fps). Needs at least 2 frames for the speed
+// The four measures of one motion (at its own fps). Needs at least 2 frames for the speed
 // (0 otherwise).
 BodyStats body_stats(const Motion& motion);
 

@@ -147,6 +147,7 @@ std::vector<BodyRow> clip_body_rows(const std::vector<std::vector<const Motion*>
             clip.limb_speed += b.limb_speed / motions.size();
             clip.knee_flexion_deg += b.knee_flexion_deg / motions.size();
             clip.pelvis_height += b.pelvis_height / motions.size();
+            clip.root_speed += b.root_speed / motions.size();
             clip.foot_skating += foot_skating_ratio(*m) / motions.size();
             clip.foot_skating_cleaned += foot_skating_ratio(clean_feet(*m)) / motions.size();
         }
@@ -163,6 +164,7 @@ BodyRow mean_body_row(const std::string& name, const std::vector<BodyRow>& clips
         row.limb_speed += clip.limb_speed / clips.size();
         row.knee_flexion_deg += clip.knee_flexion_deg / clips.size();
         row.pelvis_height += clip.pelvis_height / clips.size();
+        row.root_speed += clip.root_speed / clips.size();
         row.foot_skating += clip.foot_skating / clips.size();
         row.foot_skating_cleaned += clip.foot_skating_cleaned / clips.size();
     }
@@ -176,6 +178,7 @@ std::vector<ContentBody> body_per_content(const std::vector<std::string>& conten
     struct Sums {
         int clips = 0;
         double real = 0, test = 0, held = 0, path = 0, knee_diff = 0;
+        double real_root = 0, test_root = 0, path_root = 0;
     };
     std::map<std::string, Sums> by_label;
     for (size_t i = 0; i < contents.size(); ++i) {
@@ -186,6 +189,9 @@ std::vector<ContentBody> body_per_content(const std::vector<std::string>& conten
         a.held += held[i].limb_speed;
         a.path += motion_path[i].limb_speed;
         a.knee_diff += test[i].knee_flexion_deg - real[i].knee_flexion_deg;
+        a.real_root += real[i].root_speed;
+        a.test_root += test[i].root_speed;
+        a.path_root += motion_path[i].root_speed;
     }
     std::vector<ContentBody> out;
     for (const auto& [label, a] : by_label) {
@@ -198,24 +204,49 @@ std::vector<ContentBody> body_per_content(const std::vector<std::string>& conten
         c.held_out_ratio = a.held / real_speed;
         c.motion_path_ratio = a.path / real_speed;
         c.test_knee_diff_deg = a.knee_diff / a.clips;
+        c.real_root_speed = a.real_root / a.clips;
+        const double real_root = std::max(a.real_root, 1e-9);
+        c.test_root_speed_ratio = a.test_root / real_root;
+        c.motion_path_root_speed_ratio = a.path_root / real_root;
         out.push_back(c);
     }
     return out;
+}
+
+// Root APE per content label, pooled over the clips' (ground truth, motion) pairs; in the order of
+// `rows` (sorted by label).
+void add_root_ape_per_content(const std::vector<std::string>& contents, const std::vector<Motion>& gt,
+                              const std::vector<std::vector<const Motion*>>& samples,
+                              const std::vector<Motion>& baseline, std::vector<ContentBody>& rows) {
+    for (ContentBody& c : rows) {
+        std::vector<std::pair<const Motion*, const Motion*>> gen, base;
+        for (size_t i = 0; i < contents.size(); ++i) {
+            if (contents[i] != c.content) continue;
+            for (const Motion* m : samples[i]) gen.emplace_back(&gt[i], m);
+            base.emplace_back(&gt[i], &baseline[i]);
+        }
+        c.test_root_ape = compute_metrics(gen).ape.root;
+        c.baseline_root_ape = compute_metrics(base).ape.root;
+    }
 }
 
 std::string render_body(const EvalReport& r, bool markdown) {
     std::ostringstream s;
     const BodyRow& real = r.body[0];
     const auto ratio = [&](const BodyRow& b) { return b.limb_speed / std::max(real.limb_speed, 1e-9); };
+    const auto root_ratio = [&](const BodyRow& b) { return b.root_speed / std::max(real.root_speed, 1e-9); };
     char line[512];
     if (markdown) {
         s << "| | limb speed (units/s) | / real | knee flexion (deg) | - real | pelvis height (units) | - real | foot "
-             "skating | with --clean-feet |\n|---|---|---|---|---|---|---|---|---|\n";
+             "skating | with --clean-feet | root speed (units/s) | / real |\n"
+             "|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const auto& b : r.body) {
-            std::snprintf(line, sizeof line, "| %s | %.0f | %.2f | %.1f | %+.1f | %.0f | %+.0f | %.3f | %.3f |\n",
+            std::snprintf(line, sizeof line,
+                          "| %s | %.0f | %.2f | %.1f | %+.1f | %.0f | %+.0f | %.3f | %.3f | %.0f | %.2f |\n",
                           b.name.c_str(), b.limb_speed, ratio(b), b.knee_flexion_deg,
                           b.knee_flexion_deg - real.knee_flexion_deg, b.pelvis_height,
-                          b.pelvis_height - real.pelvis_height, b.foot_skating, b.foot_skating_cleaned);
+                          b.pelvis_height - real.pelvis_height, b.foot_skating, b.foot_skating_cleaned, b.root_speed,
+                          root_ratio(b));
             s << line;
         }
         s << "\n| content | clips | real limb speed | test sentences / real | held-out / real | motion path / real | "
@@ -226,20 +257,29 @@ std::string render_body(const EvalReport& r, bool markdown) {
                           c.test_knee_diff_deg);
             s << line;
         }
+        s << "\n| content | clips | real root speed (units/s) | test sentences / real | motion path / real | root "
+             "APE (m), test sentences | random same-label train motion |\n|---|---|---|---|---|---|---|\n";
+        for (const auto& c : r.body_per_content) {
+            std::snprintf(line, sizeof line, "| %s | %d | %.0f | %.2f | %.2f | %.3f | %.3f |\n", c.content.c_str(),
+                          c.clips, c.real_root_speed, c.test_root_speed_ratio, c.motion_path_root_speed_ratio,
+                          c.test_root_ape, c.baseline_root_ape);
+            s << line;
+        }
         return s.str();
     }
     s << "body motion (limb speed: wrists and ankles relative to the root, MMM units/s; ratios and differences "
          "against the real motions of the same clips and durations):\n";
-    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s %8s\n", "", "limb", "/ real", "knee", "- real",
-                  "pelvis", "- real", "foot", "cleaned");
+    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s %8s %6s %6s\n", "", "limb", "/ real", "knee",
+                  "- real", "pelvis", "- real", "foot", "cleaned", "root", "/ real");
     s << line;
-    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s %8s\n", "", "speed", "", "flex.deg", "",
-                  "height", "", "skate", "skate");
+    std::snprintf(line, sizeof line, "%-44s %8s %6s %8s %6s %8s %6s %6s %8s %6s %6s\n", "", "speed", "", "flex.deg", "",
+                  "height", "", "skate", "skate", "speed", "");
     s << line;
     for (const auto& b : r.body) {
-        std::snprintf(line, sizeof line, "%-44s %8.0f %6.2f %8.1f %+6.1f %8.0f %+6.0f %6.3f %8.3f\n", b.name.c_str(),
-                      b.limb_speed, ratio(b), b.knee_flexion_deg, b.knee_flexion_deg - real.knee_flexion_deg,
-                      b.pelvis_height, b.pelvis_height - real.pelvis_height, b.foot_skating, b.foot_skating_cleaned);
+        std::snprintf(line, sizeof line, "%-44s %8.0f %6.2f %8.1f %+6.1f %8.0f %+6.0f %6.3f %8.3f %6.0f %6.2f\n",
+                      b.name.c_str(), b.limb_speed, ratio(b), b.knee_flexion_deg,
+                      b.knee_flexion_deg - real.knee_flexion_deg, b.pelvis_height, b.pelvis_height - real.pelvis_height,
+                      b.foot_skating, b.foot_skating_cleaned, b.root_speed, root_ratio(b));
         s << line;
     }
     s << "limb speed per content label (real units/s; test sentences / held-out / motion path over real; knee "
@@ -249,6 +289,16 @@ std::string render_body(const EvalReport& r, bool markdown) {
         std::snprintf(line, sizeof line, "  %-20s %3d clips %5.0f %5.2f %5.2f %5.2f %+5.1f%s", c.content.c_str(),
                       c.clips, c.real_limb_speed, c.test_ratio, c.held_out_ratio, c.motion_path_ratio,
                       c.test_knee_diff_deg, i % 2 == 1 || i + 1 == r.body_per_content.size() ? "\n" : "   ");
+        s << line;
+    }
+    s << "root path per content label (real root speed across the floor, units/s; test sentences / motion path over "
+         "real; root APE (m) of the test sentences, all samples / a random same-label train motion):\n";
+    for (size_t i = 0; i < r.body_per_content.size(); ++i) {
+        const auto& c = r.body_per_content[i];
+        std::snprintf(line, sizeof line, "  %-20s %3d clips %5.0f %5.2f %5.2f %5.3f %5.3f%s", c.content.c_str(),
+                      c.clips, c.real_root_speed, c.test_root_speed_ratio, c.motion_path_root_speed_ratio,
+                      c.test_root_ape, c.baseline_root_ape,
+                      i % 2 == 1 || i + 1 == r.body_per_content.size() ? "\n" : "   ");
         s << line;
     }
     return s.str();
@@ -316,7 +366,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     };
 
     const int N = o.samples;
-    std::vector<Motion> gt, gen1, held, stat, retr, motion_path;
+    std::vector<Motion> gt, gen1, held, stat, retr, motion_path, latent_mean;
     std::vector<std::vector<Motion>> samples, held_samples;
     std::vector<std::vector<Motion>> retr_n;  // N random same-label train motions, for reference diversity
     std::vector<std::string> contents;
@@ -341,6 +391,10 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         gen1.push_back(samples.back()[0]);
         held_samples.push_back(model->generate(held_sentence, g).motions);
         held.push_back(held_samples.back()[0]);
+        GenerateOptions centre = g;
+        centre.samples = 1;
+        centre.fact = 0.0;
+        latent_mean.push_back(model->generate(sentence, centre).motions[0]);
         stat.push_back(static_pose(T));
         motion_path.push_back(model->decode({model->encode_motion(gt.back()).mu}, T)[0]);
         const auto& pool = train_by_content.at(c.content);
@@ -493,9 +547,13 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         add_row("TEMOS, test sentences, best of " + n + " (root APE)", multi.best, skating(best), accuracy(best), -1);
         add_row("TEMOS, test sentences, worst of " + n + " (root APE)", multi.worst, skating(worst), accuracy(worst), -1);
     }
+    add_row("TEMOS, test sentences, latent mean (z = mu)", compute_metrics(pairs_of(latent_mean)), skating(latent_mean),
+            accuracy(latent_mean), -1);
     add_row("TEMOS, held-out phrasings, 1 sample", compute_metrics(pairs_of(held)), skating(held), held1_acc, -1);
     if (N >= 2)
         add_row("TEMOS, held-out phrasings, average of " + n, multi_held.average, skating_all(held_samples), held_acc, -1);
+    add_row("TEMOS motion path: real encoded, mean decoded", compute_metrics(pairs_of(motion_path)),
+            skating(motion_path), accuracy(motion_path), -1);
     add_row("baseline: static mean pose", compute_metrics(pairs_of(stat)), skating(stat), accuracy(stat), 0.0);
     add_row("baseline: random same-label train motion", compute_metrics(pairs_of(retr)), skating(retr), accuracy(retr),
             N >= 2 ? mean_of(div_real) : -1);
@@ -513,6 +571,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
               mean_body_row("TEMOS motion path: real encoded, mean decoded", path_body),
               mean_body_row("baseline: static mean pose", clip_body_rows(singles(stat)))};
     r.body_per_content = body_per_content(contents, real_body, test_body, held_body, path_body);
+    add_root_ape_per_content(contents, gt, sample_ptr, retr, r.body_per_content);
     if (N >= 2) r.diversity_ratio = mean_of(div) / std::max(mean_of(div_real), 1e-9);
 
     std::ostringstream header;

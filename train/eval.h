@@ -22,7 +22,11 @@
 //     flexion and pelvis height against real; for the test sentences, the held-out phrasings and
 //     the MOTION PATH (each real motion encoded, decoded from the mean: how well the autoencoder
 //     itself reproduces motion). APE of local joints stays small for a body that barely moves, so
-//     these columns are what shows a glide;
+//     these columns are what shows a glide; per content also the root's speed across the floor and
+//     the root APE, which say where the table's root APE comes from;
+//   - APE rows for the motion path and for the latent mean (z = mu, the centre of the text's
+//     distribution): they tell a root path the model cannot reproduce or aim at from the spread of
+//     its samples;
 //   - semantic correctness: the action recogniser (train/recognizer.h), trained on the TRAIN split's
 //     real motions (and mirrors), classifies the content label; its accuracy on the real motions of
 //     the split, on motions generated from the test sentences and from the held-out phrasings, and
@@ -73,6 +77,7 @@ struct BodyRow {
     double limb_speed = 0;         // units / s
     double knee_flexion_deg = 0;
     double pelvis_height = 0;      // units
+    double root_speed = 0;         // units / s, across the floor
     double foot_skating = 0;
     double foot_skating_cleaned = 0;  // after tv::clean_feet (the --clean-feet option)
 };
@@ -84,6 +89,11 @@ struct ContentBody {
     double real_limb_speed = 0;
     double test_ratio = 0, held_out_ratio = 0, motion_path_ratio = 0;  // generated / real limb speed
     double test_knee_diff_deg = 0;                                       // test sentences - real
+    // Where the root APE comes from: how fast the root travels (generated / real) and the root APE
+    // (m) of the test sentences (all N samples) against a random same-label train motion's.
+    double real_root_speed = 0;
+    double test_root_speed_ratio = 0, motion_path_root_speed_ratio = 0;
+    double test_root_ape = 0, baseline_root_ape = 0;
 };
 
 // The recogniser's accuracy for the clips of one content label.

@@ -38,6 +38,16 @@ TEST(BodyStats, LimbSpeedIsTheMeanSpeedOfWristsAndAnklesRelativeToTheRoot) {
     EXPECT_NEAR(body_stats(m).limb_speed, chord * kTemosFps / 4.0, 0.05);
 }
 
+TEST(BodyStats, RootSpeedIsTheSpeedAcrossTheFloor) {
+    // 30 units along x and 40 along z per frame (50 across the floor) while bobbing 10 up and down.
+    Motion m = test::build_motion(20, kTemosFps, [](int t, test::Pose& p, glm::vec2& root, double&) {
+        root = glm::vec2(30.0f * t, 40.0f * t);
+        p[kRoot].y += (t % 2) ? 10.0f : 0.0f;
+    });
+    EXPECT_NEAR(body_stats(m).root_speed, 50.0 * kTemosFps, 0.05);
+    EXPECT_NEAR(body_stats(frozen_pose(m)).root_speed, 50.0 * kTemosFps, 0.05);
+}
+
 TEST(BodyStats, KneeFlexionAndPelvisHeightOfAKnownPose) {
     // Thighs straight down, shanks bent backwards by 60 degrees; the feet 0 units above the floor.
     Motion m = test::build_motion(5, kTemosFps, [](int t, test::Pose& p, glm::vec2&, double&) {

@@ -60,6 +60,8 @@ const char* kTrainUsage =
     "  --lr-min X          the learning rate at the end of the cosine (default 0)\n"
     "  --velocity-weight W weight of a loss on frame-to-frame feature differences (default 0, as the\n"
     "                      paper; it keeps limbs moving)\n"
+    "  --trajectory-weight W weight of a loss on the root's path across the floor, integrated from\n"
+    "                      the decoded root velocities and heading changes (default 0, as the paper)\n"
     "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
     "                      loss (default 1, as the paper)\n"
     "  --text-samples K    train the text path on the best of K latent samples per clip (default 1,\n"
@@ -378,6 +380,8 @@ int run_train(const std::vector<std::string>& args) {
             o.lr_min = r.real(a, 0.0, 1.0);
         } else if (a == "--velocity-weight") {
             o.velocity_weight = r.real(a, 0.0, 1000.0);
+        } else if (a == "--trajectory-weight") {
+            o.trajectory_weight = r.real(a, 0.0, 1000.0);
         } else if (a == "--limb-weight") {
             o.limb_weight = r.real(a, 0.001, 1000.0);
         } else if (a == "--text-samples") {

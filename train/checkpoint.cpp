@@ -120,7 +120,8 @@ nlohmann::json history_json(const std::vector<EpochRecord>& h) {
                      {"train_rec_motion", r.train_rec_motion}, {"train_kl", r.train_kl},
                      {"train_latent", r.train_latent}, {"val_loss", r.val_loss}, {"val_rec_text", r.val_rec_text},
                      {"val_rec_motion", r.val_rec_motion}, {"val_limb_motion", r.val_limb_motion},
-                     {"val_limb_text", r.val_limb_text}, {"lr", r.lr}, {"seconds", r.seconds}, {"steps", r.steps}});
+                     {"val_limb_text", r.val_limb_text}, {"val_trajectory", r.val_trajectory}, {"lr", r.lr},
+                     {"seconds", r.seconds}, {"steps", r.steps}});
     return a;
 }
 
@@ -139,6 +140,7 @@ std::vector<EpochRecord> history_from_json(const nlohmann::json& a) {
         r.val_rec_motion = j.at("val_rec_motion");
         r.val_limb_motion = j.value("val_limb_motion", 0.0);
         r.val_limb_text = j.value("val_limb_text", 0.0);
+        r.val_trajectory = j.value("val_trajectory", 0.0);
         r.lr = j.value("lr", 0.0);
         r.seconds = j.at("seconds");
         r.steps = j.at("steps");

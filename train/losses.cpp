@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "motion/body_stats.h"
+#include "motion/metrics.h"
 
 namespace tv::training {
 
@@ -43,6 +44,31 @@ torch::Tensor velocity_loss_sum(const torch::Tensor& out, const torch::Tensor& t
         F::smooth_l1_loss(d_out, d_real, F::SmoothL1LossFuncOptions().reduction(torch::kNone)).mean(-1);
     return (per_pair * pair).sum();
 }
+
+// The root path on the floor [N, T, 2] that features [N, T, 64] (unnormalised) integrate to, in
+// units; frames where `moves` [N, T] is 0 add nothing.
+torch::Tensor integrated_trajectory(const torch::Tensor& f, const torch::Tensor& moves) {
+    const auto theta = torch::cumsum(f.select(2, kFeatDTheta) * moves, 1);
+    const auto c = torch::cos(theta), s = torch::sin(theta);
+    const auto vx = f.select(2, kFeatVelX) * moves, vz = f.select(2, kFeatVelZ) * moves;
+    return torch::stack({torch::cumsum(vx * c + vz * s, 1), torch::cumsum(-vx * s + vz * c, 1)}, 2);
+}
+
+}  // namespace
+
+torch::Tensor trajectory_loss_sum(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
+                                  const torch::Tensor& mean, const torch::Tensor& std) {
+    // Frame 0 contributes nothing, as in the inverse transform; padded frames neither.
+    auto moves = valid.to(torch::kFloat32).clone();
+    moves.select(1, 0).zero_();
+    const auto path_out = integrated_trajectory(out * std + mean, moves);
+    const auto path_real = integrated_trajectory(target * std + mean, moves);
+    const auto d = (path_out - path_real) / kMetricsUnitsPerMetre;
+    // The square root's gradient stays finite at 0 with the small offset (0.1 mm squared).
+    return (torch::sqrt(d.pow(2).sum(2) + 1e-8) * moves).sum();
+}
+
+namespace {
 
 // Features [T, 64] of one decoded sequence (normalised) as a motion in the TEMOS frame.
 Motion decoded_motion(const torch::Tensor& normalised, int frames, const FeatureStats& stats) {
@@ -155,7 +181,7 @@ torch::Tensor velocity_inverse_std(const MotionDataset& ds, const std::vector<in
 }
 
 Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainOptions& o,
-                      const torch::Tensor& velocity_inv_std) {
+                      const LossConstants& constants) {
     const Batch& batch = shard.batch;
     const BatchNorms& n = shard.norms;
     const auto dim_weights = reconstruction_dim_weights(o.limb_weight);
@@ -186,12 +212,23 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     l.latent = smooth_l1_sum(zt, zm) / latent_elements;
     l.total = o.text_rec_weight * l.rec_text + l.rec_motion + o.kl_weight * l.kl + o.latent_weight * l.latent;
     if (o.velocity_weight > 0) {
-        l.velocity = (velocity_loss_sum(out_t, batch.features, batch.valid, velocity_inv_std) +
-                      velocity_loss_sum(out_m, batch.features, batch.valid, velocity_inv_std)) /
+        l.velocity = (velocity_loss_sum(out_t, batch.features, batch.valid, constants.velocity_inv_std) +
+                      velocity_loss_sum(out_m, batch.features, batch.valid, constants.velocity_inv_std)) /
                      std::max(1.0, n.velocity_pairs);
         l.total = l.total + o.velocity_weight * l.velocity;
     } else {
         l.velocity = torch::zeros({});
+    }
+    // Computed whatever its weight, so that every run's log says how far its root paths drift.
+    if (constants.feature_mean.defined()) {
+        const auto& mean = constants.feature_mean;
+        const auto& std = constants.feature_std;
+        l.trajectory = (trajectory_loss_sum(out_t, batch.features, batch.valid, mean, std) +
+                        trajectory_loss_sum(out_m, batch.features, batch.valid, mean, std)) /
+                       (2 * std::max(1.0, n.velocity_pairs));
+        if (o.trajectory_weight > 0) l.total = l.total + o.trajectory_weight * l.trajectory;
+    } else {
+        l.trajectory = torch::zeros({});
     }
     if (model.motiondecoder->query_tempo) {
         // Both paths' tempo follows the clip's own cycle (squared error of log tempo, periodic

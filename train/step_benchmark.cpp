@@ -57,7 +57,7 @@ StepBenchmarkResult benchmark_train_step(const StepBenchmark& c) {
         }
         const auto t0 = std::chrono::steady_clock::now();
         const Shard shard = make_shard(global, comm.rank(), comm.world_size(), stats, table, o.arch.latent, i);
-        const Losses l = compute_losses(*model, shard, o, torch::Tensor());
+        const Losses l = compute_losses(*model, shard, o, {});
         optimizer.zero_grad();
         l.total.backward();
         std::vector<torch::Tensor> grads;

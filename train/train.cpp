@@ -165,7 +165,7 @@ uint64_t step_noise_seed(uint64_t seed, long long step) { return seed * 26544357
 
 // Sums of a step's or a validation pass's loss terms, in the order all_reduce_sum carries them.
 struct LossSums {
-    double total = 0, rec_text = 0, rec_motion = 0, kl = 0, latent = 0, velocity = 0, tempo = 0;
+    double total = 0, rec_text = 0, rec_motion = 0, kl = 0, latent = 0, velocity = 0, tempo = 0, trajectory = 0;
     void add(const Losses& l, double weight) {
         total += weight * l.total.item<double>();
         rec_text += weight * l.rec_text.item<double>();
@@ -174,6 +174,7 @@ struct LossSums {
         latent += weight * l.latent.item<double>();
         velocity += weight * l.velocity.item<double>();
         tempo += weight * l.tempo.item<double>();
+        trajectory += weight * l.trajectory.item<double>();
     }
 };
 
@@ -192,7 +193,7 @@ void validate(net::TemosNet& model, const std::vector<Sample>& val, const Traini
         const Shard shard = make_shard(part, comm.rank(), comm.world_size(), d.ds.stats, d.table_tensor, o.arch.latent,
                                        o.seed + 77 + i);
         if (shard.rows.empty()) continue;
-        const Losses losses = compute_losses(*model, shard, o, d.velocity_inv_std);
+        const Losses losses = compute_losses(*model, shard, o, d.loss_constants);
         sums.add(losses, static_cast<double>(part.size()));
         const LimbSpeedSums l = validation_limb_speeds(*model, shard, losses, part, d.ds.stats);
         limbs.real += l.real;
@@ -200,7 +201,7 @@ void validate(net::TemosNet& model, const std::vector<Sample>& val, const Traini
         limbs.text_path += l.text_path;
     }
     auto totals = torch::tensor({sums.total, sums.rec_text, sums.rec_motion, limbs.real, limbs.motion_path,
-                                 limbs.text_path}, torch::kFloat64);
+                                 limbs.text_path, sums.trajectory}, torch::kFloat64);
     comm.all_reduce_sum({totals}, "the validation all-reduce");
     const auto t = totals.accessor<double, 1>();
     const double n = static_cast<double>(val.size());
@@ -209,6 +210,7 @@ void validate(net::TemosNet& model, const std::vector<Sample>& val, const Traini
     rec.val_rec_motion = t[2] / n;
     rec.val_limb_motion = t[3] > 0 ? t[4] / t[3] : 0.0;
     rec.val_limb_text = t[3] > 0 ? t[5] / t[3] : 0.0;
+    rec.val_trajectory = t[6] / n;
 }
 
 std::string world_label(int world) { return world == 1 ? "1 rank" : std::to_string(world) + " ranks"; }
@@ -344,6 +346,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");
         if (o.limb_weight != 1.0) s << "; wrists' and ankles' reconstruction weighted x" << o.limb_weight;
         if (o.text_samples > 1) s << "; text path trained on the best of " << o.text_samples << " samples";
+        if (o.trajectory_weight > 0) s << "; root path loss weighted x" << o.trajectory_weight;
         log(s.str());
     }
 
@@ -395,14 +398,15 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
             optimizer.zero_grad();
             LossSums step;
             if (!shard.rows.empty()) {
-                const Losses l = compute_losses(*model, shard, o, d.velocity_inv_std);
+                const Losses l = compute_losses(*model, shard, o, d.loss_constants);
                 l.total.backward();
                 step.add(l, 1.0);
             }
             // Gradients, the step's loss terms and rank 0's stop decision travel in one all-reduce.
             const bool over_budget = comm.is_writer() && (seconds_since(session_start) > budget || g_stop_requested);
             auto scalars = torch::tensor({step.total, step.rec_text, step.rec_motion, step.kl, step.latent,
-                                          step.velocity, step.tempo, over_budget ? 1.0 : 0.0}, torch::kFloat64);
+                                          step.velocity, step.tempo, step.trajectory, over_budget ? 1.0 : 0.0},
+                                         torch::kFloat64);
             std::vector<torch::Tensor> reduced;
             for (auto& p : params) {
                 if (!p.grad().defined()) p.mutable_grad() = torch::zeros_like(p);
@@ -422,7 +426,8 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
             sums.latent += t[4];
             sums.velocity += t[5];
             sums.tempo += t[6];
-            if (t[7] > 0) result.stopped_by_time = true;
+            sums.trajectory += t[7];
+            if (t[8] > 0) result.stopped_by_time = true;
             const double el = seconds_since(session_start);
             const double its = session_steps / std::max(el, 1e-9);
             if (tty || std::chrono::duration<double>(Clock::now() - last_line).count() > 30) {
@@ -433,11 +438,11 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
                 char line[512];
                 std::snprintf(line, sizeof line,
                               "epoch %d/%d [%s%s] %d/%d  %.2f it/s x %s  ETA %s  loss %.4f (text %.4f motion %.4f kl "
-                              "%.3f latent %.4f velocity %.4f tempo %.4f)",
+                              "%.3f latent %.4f velocity %.4f tempo %.4f trajectory %.3f m)",
                               epoch, o.epochs, std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
                               nb, batches_per_epoch, its, world_label(world).c_str(), format_duration(eta).c_str(),
                               sums.total / nb, sums.rec_text / nb, sums.rec_motion / nb, sums.kl / nb,
-                              sums.latent / nb, sums.velocity / nb, sums.tempo / nb);
+                              sums.latent / nb, sums.velocity / nb, sums.tempo / nb, sums.trajectory / nb);
                 if (tty && o.progress_bar && comm.is_writer()) {
                     std::fprintf(stderr, "\r%s\x1b[K", line);
                     std::fflush(stderr);
@@ -470,13 +475,13 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
         char line[600];
         std::snprintf(line, sizeof line,
                       "epoch %d done%s: train loss %.4f (text %.4f motion %.4f kl %.3f latent %.4f velocity %.4f tempo "
-                      "%.4f)  val "
-                      "loss %.4f (text %.4f motion %.4f)  val limb speed / real: motion path %.2f, text path %.2f  lr "
-                      "%.2g  %lld steps, %.2f it/s x %s, %s elapsed",
+                      "%.4f trajectory %.3f m)  val loss %.4f (text %.4f motion %.4f)  val limb speed / real: motion "
+                      "path %.2f, text path %.2f  val trajectory %.3f m  lr %.2g  %lld steps, %.2f it/s x %s, %s "
+                      "elapsed",
                       epoch, nb < batches_per_epoch ? " (partial)" : "", rec.train_loss, rec.train_rec_text,
                       rec.train_rec_motion, rec.train_kl, rec.train_latent, sums.velocity / nb, sums.tempo / nb,
-                      rec.val_loss,
-                      rec.val_rec_text, rec.val_rec_motion, rec.val_limb_motion, rec.val_limb_text, rec.lr, steps,
+                      sums.trajectory / nb, rec.val_loss, rec.val_rec_text, rec.val_rec_motion, rec.val_limb_motion,
+                      rec.val_limb_text, rec.val_trajectory, rec.lr, steps,
                       session_steps / std::max(seconds_since(session_start), 1e-9), world_label(world).c_str(),
                       format_duration(rec.seconds).c_str());
         log(line);

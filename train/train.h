@@ -95,6 +95,12 @@ struct TrainOptions {
     // split's std of its differences. Without it a decoder that holds one pose while the root
     // travels loses little: limb motion is a small part of the position loss.
     double velocity_weight = 0.0;
+    // Not in the paper: weight of a loss on the root's path across the floor, integrated from the
+    // decoded heading changes and root velocities and compared with the real one (mean distance
+    // per frame, metres, both paths; training::trajectory_loss_sum). The reconstruction loss sees
+    // each frame's root velocity alone, so a small bias costs little there while it turns the
+    // whole path: the motion path's root APE stayed near that of a random same-label motion.
+    double trajectory_weight = 0.0;
     // Not in the paper: the reconstruction loss of the wrists' and ankles' local coordinates (12 of
     // the 64 feature dims, both paths) counts this many times (1 = the paper's plain mean). A hand
     // that should wave but stays still costs a few dims of one arm, so the plain mean lets a
@@ -160,6 +166,9 @@ struct EpochRecord {
     // Limb speed (motion/body_stats.h) of the decoded validation clips over that of the real ones:
     // the motion path decoded from the encoder's mean, the text path from one sample per sentence.
     double val_limb_motion = 0, val_limb_text = 0;
+    // The root path's mean distance from the real one, metres per frame, both paths of the
+    // validation clips (training::trajectory_loss_sum).
+    double val_trajectory = 0;
     double lr = 0;            // learning rate at the epoch's last step
     double seconds = 0;       // wall time since the start of the run (all sessions)
     long long steps = 0;      // optimiser steps so far

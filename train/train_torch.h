@@ -40,10 +40,17 @@ std::string format_duration(double seconds);
 void check_options(const TrainOptions& o);
 
 // Everything train_temos reads from the data folder and the GloVe package.
+// Constants of the data that some losses need, computed once per run (undefined: not available,
+// those losses are 0).
+struct LossConstants {
+    torch::Tensor velocity_inv_std;           // [64] for velocity_loss_sum
+    torch::Tensor feature_mean, feature_std;  // [64] the statistics batches are normalised with
+};
+
 struct TrainingData {
     MotionDataset ds;
     std::vector<int> train_clips, val_clips;
-    torch::Tensor velocity_inv_std;
+    LossConstants loss_constants;
     // Phase-aligned starts per clip and per mirrored clip (--phase-align; empty otherwise).
     std::vector<std::vector<int>> cycle_starts, cycle_starts_mirrored;
     GloveTable table;
@@ -172,8 +179,18 @@ torch::Tensor reconstruction_errors(const torch::Tensor& out, const torch::Tenso
 // (the decoder then takes t * r(z) itself).
 torch::Tensor query_positions(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z);
 
+// Sum over a batch's frames after the first (the frames of valid [N, T]) of the distance, metres,
+// between the root trajectories on the floor that decoded and real features [N, T, 64]
+// (normalised with `mean`, `std`) integrate to: heading = the cumulated heading changes, position
+// = the cumulated root velocities turned by the heading, both from 0 at frame 0 (the inverse of
+// motion/features.h). The reconstruction loss sees each frame's velocity and heading change on
+// its own; a small bias in them costs little there but turns the path, and the error of every
+// later frame grows with it (the root APE).
+torch::Tensor trajectory_loss_sum(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
+                                  const torch::Tensor& mean, const torch::Tensor& std);
+
 struct Losses {
-    torch::Tensor total, rec_text, rec_motion, kl, latent, velocity, tempo;
+    torch::Tensor total, rec_text, rec_motion, kl, latent, velocity, tempo, trajectory;
     // What validation_limb_speeds reuses: the text path's decoded features and the motion
     // encoder's mean.
     torch::Tensor decoded_text, motion_mu;
@@ -184,7 +201,7 @@ struct Losses {
 // the shard has more text noises, the text path uses, per clip, the one whose decoding (without
 // dropout or gradient) reconstructs the clip best.
 Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainOptions& o,
-                      const torch::Tensor& velocity_inv_std);
+                      const LossConstants& constants);
 
 // Limb speed (motion/body_stats.h) summed over a shard's clips: real, decoded through the motion
 // path (the encoder's mean) and through the text path (one sample of the sentence). Summed over

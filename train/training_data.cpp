@@ -97,6 +97,8 @@ void check_options(const TrainOptions& o) {
     if (!(o.lr_min >= 0 && o.lr_min <= o.lr)) throw InputError("--lr-min: expected 0 <= lr-min <= --lr");
     if (!(o.velocity_weight >= 0 && std::isfinite(o.velocity_weight)))
         throw InputError("--velocity-weight: expected >= 0");
+    if (!(o.trajectory_weight >= 0 && std::isfinite(o.trajectory_weight)))
+        throw InputError("--trajectory-weight: expected >= 0");
     if (!(o.limb_weight > 0 && std::isfinite(o.limb_weight))) throw InputError("--limb-weight: expected > 0");
     if (o.text_samples < 1 || o.text_samples > 64) throw InputError("--text-samples: expected 1..64");
     if (!(o.mirror_probability >= 0 && o.mirror_probability <= 1)) throw InputError("--mirror: expected 0..1");
@@ -132,7 +134,9 @@ TrainingData load_training_data(const TrainOptions& o, const std::function<void(
     // The scale of frame-to-frame differences is the data's (its train split's, like the feature
     // statistics), also when training on a few clips: their own spread would make the jitter of a
     // limb that hardly moves in them the largest term of the velocity loss.
-    d.velocity_inv_std = velocity_inverse_std(ds, ds.split_indices(Split::kTrain));
+    d.loss_constants.velocity_inv_std = velocity_inverse_std(ds, ds.split_indices(Split::kTrain));
+    d.loss_constants.feature_mean = torch::tensor(std::vector<float>(ds.stats.mean.begin(), ds.stats.mean.end()));
+    d.loss_constants.feature_std = torch::tensor(std::vector<float>(ds.stats.std.begin(), ds.stats.std.end()));
     d.cycle_starts.resize(ds.clips.size());
     d.cycle_starts_mirrored.resize(ds.clips.size());
     if (o.phase_align) {
@@ -193,7 +197,8 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--word-dropout", o.word_dropout}, {"--min-clips-per-content", o.min_clips_per_content},
             {"--repeat-contents", repeat_list(o.repeat_contents)},
             {"--warmup-steps", o.warmup_steps}, {"--lr-decay-epochs", o.lr_decay_epochs}, {"--lr-min", o.lr_min},
-            {"--velocity-weight", o.velocity_weight}, {"--limb-weight", o.limb_weight},
+            {"--velocity-weight", o.velocity_weight}, {"--trajectory-weight", o.trajectory_weight},
+            {"--limb-weight", o.limb_weight},
             {"--text-samples", o.text_samples},
             {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},
             {"--phase-align", o.phase_align}, {"--phase-warp", o.phase_warp}, {"--resume", o.resume}, {"--init", !o.init_from.empty()},

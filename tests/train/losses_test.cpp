@@ -2,7 +2,8 @@
 // SmoothL1 sum, and an error in a wrist or ankle coordinate counts W times while any other dim
 // counts once. Best-of-K text sampling (train --text-samples): the text path's loss is, clip by
 // clip, that of the best of its K noises. The decoder tempo (train --decoder-tempo) is taught each
-// periodic clip's cycle length.
+// periodic clip's cycle length. The root path loss (train --trajectory-weight) integrates the
+// root's path as the inverse feature transform does.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "motion/body_stats.h"
 #include "model/glove_backbone.h"
 #include "motion/features.h"
+#include "tests/motion/synthetic_motion.h"
 #include "train/train_torch.h"
 
 namespace tv::training {
@@ -47,6 +49,39 @@ TEST(Losses, LimbWeightCountsTheWristsAndAnklesOnly) {
     }
     for (int dim : {kFeatRootHeight, kFeatDTheta, kFeatVelX, kFeatVelZ})
         EXPECT_NEAR(reconstruction_sum(with_error_at(dim), target, w).item<double>(), kLossOfHalf, 1e-9) << dim;
+}
+
+// Normalised features [T, 64] of a motion, as a tensor.
+torch::Tensor normalised_tensor(const Motion& m, const torch::Tensor& mean, const torch::Tensor& std) {
+    const Features f = motion_to_features(m);
+    return (torch::tensor(f.values).reshape({f.frames, kNumFeatures}) - mean) / std;
+}
+
+TEST(Losses, TrajectoryLossIsTheDistanceBetweenTheIntegratedRootPaths) {
+    const int T = 40, valid_frames_of_second = 25;
+    const Motion a = test::wandering_motion(T, 1), b = test::wandering_motion(T, 2);
+    torch::manual_seed(3);
+    const auto mean = torch::randn({kNumFeatures}), std = torch::rand({kNumFeatures}) + 0.5;
+    auto out = torch::stack({normalised_tensor(a, mean, std), normalised_tensor(b, mean, std)});
+    const auto target = torch::stack({normalised_tensor(b, mean, std), normalised_tensor(a, mean, std)});
+    auto valid = torch::ones({2, T}, torch::kBool);
+    valid.index_put_({1, torch::indexing::Slice(valid_frames_of_second)}, false);
+    // Whatever a decoder puts on padded frames counts for nothing.
+    out.index_put_({1, torch::indexing::Slice(valid_frames_of_second)}, 1e3);
+
+    // The same distances from the inverse transform of motion/features.h (both paths start at the
+    // origin, heading 0).
+    const Motion pa = features_to_motion(motion_to_features(a)), pb = features_to_motion(motion_to_features(b));
+    double expected = 0;
+    for (int t = 1; t < T; ++t) {
+        const glm::vec3 d = pa.at(t, kRoot) - pb.at(t, kRoot);
+        const double metres = std::hypot(d.x, d.z) / 1000.0;
+        expected += metres * (t < valid_frames_of_second ? 2 : 1);
+    }
+    ASSERT_GT(expected, 1.0);
+    EXPECT_NEAR(trajectory_loss_sum(out, target, valid, mean, std).item<double>(), expected, 1e-3 * expected);
+    // A path against itself: nothing but the offset under the square root (0.1 mm per frame).
+    EXPECT_NEAR(trajectory_loss_sum(target, target, valid, mean, std).item<double>(), 1e-4 * (T - 1 + valid_frames_of_second - 1), 1e-6);
 }
 
 // A tiny GloVe TEMOS (latent 16), as the trainer builds it.

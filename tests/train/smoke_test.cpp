@@ -74,15 +74,19 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("resume: from epoch"), std::string::npos) << log;
 
     // --decoder-film on top of it: the new modulation starts at zero (the decoder test shows that
-    // this is the same function), trains (here with the wrists and ankles weighted in the loss and
-    // the text path on the best of 3 samples), and the bundle says so. The other way round, and a resume with a different decoder, are
+    // this is the same function), trains (here with the wrists and ankles weighted in the loss, the
+    // text path on the best of 3 samples and the root path loss), and the bundle says so. The other way round, and a resume with a different decoder, are
     // refused.
     const std::string film = dir + "/film";
     const std::string film_cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --cache " + dir +
                                  "/cache.bin --glove " + glove + " --max-minutes 0.1 --threads 1 --decoder-film";
-    ASSERT_EQ(test::run_command(film_cmd + " --limb-weight 4 --text-samples 3 --init " + out + " --out " + film, &log),
+    ASSERT_EQ(test::run_command(film_cmd + " --limb-weight 4 --text-samples 3 --trajectory-weight 0.1 --init " + out +
+                                    " --out " + film,
+                                &log),
               0)
         << log;
+    EXPECT_NE(log.find("root path loss weighted x0.1"), std::string::npos) << log;
+    EXPECT_NE(log.find("val trajectory "), std::string::npos) << log;
     EXPECT_NE(log.find("wrists' and ankles' reconstruction weighted x4"), std::string::npos) << log;
     EXPECT_NE(log.find("text path trained on the best of 3 samples"), std::string::npos) << log;
     EXPECT_EQ(Temos::load(film)->config().architecture.decoder_queries, "latent_film");
@@ -144,6 +148,16 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     ASSERT_NE(row, std::string::npos) << log;
     const std::string line = log.substr(row, log.find('\n', row) - row);
     EXPECT_EQ(line.substr(line.size() - 6), " 0.000") << line;  // the diversity column
+    // At --fact 0 a sample is the latent mean: that row's APE and AVE columns are the sample's.
+    const size_t centre = log.find("TEMOS, test sentences, latent mean (z = mu)");
+    ASSERT_NE(centre, std::string::npos) << log;
+    const size_t columns = 44, width = 8 * 8;  // the name's column, then APE and AVE, 4 columns each
+    EXPECT_EQ(log.substr(centre + columns, width), line.substr(columns, width)) << log;
+    // The motion path has a row in the APE table as well as in the body-motion table.
+    const size_t path_row = log.find("TEMOS motion path: real encoded, mean decoded");
+    ASSERT_NE(path_row, std::string::npos) << log;
+    EXPECT_NE(log.find("TEMOS motion path: real encoded, mean decoded", path_row + 1), std::string::npos) << log;
+    EXPECT_NE(log.find("root path per content label"), std::string::npos) << log;
     EXPECT_NE(log.find("held-out phrasings"), std::string::npos) << log;
     EXPECT_NE(log.find("mean of 2 1-D conv recognisers (seeds 7..8)"), std::string::npos) << log;
     EXPECT_NE(log.find("action accuracy per content label"), std::string::npos) << log;
@@ -157,6 +171,8 @@ TEST(TrainSmoke, BadFlagsExitWithTwo) {
     EXPECT_NE(log.find("--limb-weight"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --text-samples 0", &log), 2) << log;
     EXPECT_NE(log.find("--text-samples"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --trajectory-weight -1", &log), 2) << log;
+    EXPECT_NE(log.find("--trajectory-weight"), std::string::npos) << log;
     for (const char* bad : {"wave", "wave=", "=3", "wave=x", "wave=0", "wave=+3", "wave=101", "wave=2,"}) {
         EXPECT_EQ(test::run_command(std::string(TEMOS_VIZ_BINARY) + " train --repeat-contents " + bad, &log), 2) << bad;
         EXPECT_NE(log.find("--repeat-contents"), std::string::npos) << log;

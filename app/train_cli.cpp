@@ -62,6 +62,8 @@ const char* kTrainUsage =
     "                      paper; it keeps limbs moving)\n"
     "  --trajectory-weight W weight of a loss on the root's path across the floor, integrated from\n"
     "                      the decoded root velocities and heading changes (default 0, as the paper)\n"
+    "  --trajectory-motion-only  that loss on the motion path only (the text path's samples of a\n"
+    "                      sentence are then not pulled onto one path)\n"
     "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
     "                      loss (default 1, as the paper)\n"
     "  --text-samples K    train the text path on the best of K latent samples per clip (default 1,\n"
@@ -382,6 +384,8 @@ int run_train(const std::vector<std::string>& args) {
             o.velocity_weight = r.real(a, 0.0, 1000.0);
         } else if (a == "--trajectory-weight") {
             o.trajectory_weight = r.real(a, 0.0, 1000.0);
+        } else if (a == "--trajectory-motion-only") {
+            o.trajectory_motion_only = true;
         } else if (a == "--limb-weight") {
             o.limb_weight = r.real(a, 0.001, 1000.0);
         } else if (a == "--text-samples") {

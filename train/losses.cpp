@@ -223,10 +223,13 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     if (constants.feature_mean.defined()) {
         const auto& mean = constants.feature_mean;
         const auto& std = constants.feature_std;
-        l.trajectory = (trajectory_loss_sum(out_t, batch.features, batch.valid, mean, std) +
-                        trajectory_loss_sum(out_m, batch.features, batch.valid, mean, std)) /
-                       (2 * std::max(1.0, n.velocity_pairs));
-        if (o.trajectory_weight > 0) l.total = l.total + o.trajectory_weight * l.trajectory;
+        const auto text = trajectory_loss_sum(out_t, batch.features, batch.valid, mean, std);
+        const auto motion = trajectory_loss_sum(out_m, batch.features, batch.valid, mean, std);
+        l.trajectory = (text + motion) / (2 * std::max(1.0, n.velocity_pairs));
+        if (o.trajectory_weight > 0)
+            l.total = l.total + o.trajectory_weight * (o.trajectory_motion_only
+                                                           ? motion / std::max(1.0, n.velocity_pairs)
+                                                           : l.trajectory);
     } else {
         l.trajectory = torch::zeros({});
     }

@@ -346,7 +346,9 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");
         if (o.limb_weight != 1.0) s << "; wrists' and ankles' reconstruction weighted x" << o.limb_weight;
         if (o.text_samples > 1) s << "; text path trained on the best of " << o.text_samples << " samples";
-        if (o.trajectory_weight > 0) s << "; root path loss weighted x" << o.trajectory_weight;
+        if (o.trajectory_weight > 0)
+            s << "; root path loss weighted x" << o.trajectory_weight
+              << (o.trajectory_motion_only ? " (motion path only)" : "");
         log(s.str());
     }
 

@@ -146,6 +146,44 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
     EXPECT_LT(best.rec_text.item<double>(), 0.99 * (errors[0].sum().item<double>() / (4.0 * 20 * kNumFeatures)));
 }
 
+TEST(Losses, TrajectoryWeightAddsTheRootPathLossOfBothPathsOrOfTheMotionPathOnly) {
+    torch::manual_seed(4);
+    net::TemosNet model(tiny_glove_arch());
+    model->eval();
+    std::mt19937_64 rng(2);
+    std::normal_distribution<float> normal;
+    std::vector<Features> clips;
+    for (int frames : {14, 9}) {
+        clips.push_back(make_features(frames));
+        for (float& v : clips.back().values) v = normal(rng);
+    }
+    const std::vector<Sample> samples = {Sample{&clips[0], {1}, 0, 14}, Sample{&clips[1], {2, 3}, 0, 9}};
+    FeatureStats stats;
+    stats.std.fill(1.0f);
+    const Shard shard = make_shard(samples, 0, 1, stats, torch::randn({4, kGloveDim}), 16, 5);
+    LossConstants constants;
+    constants.feature_mean = torch::zeros({kNumFeatures});
+    constants.feature_std = torch::full({kNumFeatures}, 50.0f);  // 50 units per frame: metres in 10 frames
+    const auto& b = shard.batch;
+    const Losses plain = compute_losses(*model, shard, TrainOptions{}, constants);
+    const double frames_after_the_first = 13 + 8;
+    const double text = trajectory_loss_sum(plain.decoded_text, b.features, b.valid, constants.feature_mean,
+                                            constants.feature_std).item<double>();
+    ASSERT_GT(text, 0.1);
+    // Logged at weight 0 (the mean over both paths' frames), added to nothing.
+    EXPECT_GT(plain.trajectory.item<double>(), 0.5 * text / frames_after_the_first);
+    TrainOptions o;
+    o.trajectory_weight = 2.0;
+    const Losses both = compute_losses(*model, shard, o, constants);
+    EXPECT_NEAR(both.total.item<double>() - plain.total.item<double>(), 2.0 * plain.trajectory.item<double>(), 1e-4);
+    o.trajectory_motion_only = true;
+    const Losses motion = compute_losses(*model, shard, o, constants);
+    const double motion_part = 2 * plain.trajectory.item<double>() - text / frames_after_the_first;
+    EXPECT_NEAR(motion.total.item<double>() - plain.total.item<double>(), 2.0 * motion_part, 1e-4);
+    // Without the data's statistics there is no loss.
+    EXPECT_EQ(compute_losses(*model, shard, o, {}).trajectory.item<double>(), 0.0);
+}
+
 TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
     TemosArch arch = tiny_glove_arch();
     arch.decoder_query_film = arch.decoder_query_tempo = true;

@@ -12,7 +12,7 @@
 //   pelvis height  median over frames of the root joint's height above the floor (the soft minimum
 //                  of the foot joints, as the feature transform measures it).
 //   root speed     mean speed, units per second, of the root joint across the floor (x and z): how
-//                  fast the body travels, whatever its limbs do (real walks about 1,000-1,500).
+//                  fast the body travels, whatever its limbs do (real Bandai walks 600-750).
 #pragma once
 
 #include <array>

@@ -77,14 +77,14 @@ std::string render_table(const EvalReport& r, const std::string& header, bool ma
     }
     s << header << "\n";
     char line[512];
-    std::snprintf(line, sizeof line, "%-44s %-31s %-31s %6s %6s %6s\n", "", "APE (m)", "AVE (m)", "foot", "action",
+    std::snprintf(line, sizeof line, "%-46s %-31s %-31s %6s %6s %6s\n", "", "APE (m)", "AVE (m)", "foot", "action",
                   "diver-");
     s << line;
-    std::snprintf(line, sizeof line, "%-44s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s\n", "", "root", "traj", "local",
+    std::snprintf(line, sizeof line, "%-46s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s\n", "", "root", "traj", "local",
                   "global", "root", "traj", "local", "global", "skate", "acc.", "sity");
     s << line;
     for (const auto& row : r.rows) {
-        std::snprintf(line, sizeof line, "%-44s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s\n", row.name.c_str(),
+        std::snprintf(line, sizeof line, "%-46s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s\n", row.name.c_str(),
                       fmt(row.ape.root).c_str(), fmt(row.ape.traj).c_str(), fmt(row.ape.mean_local).c_str(),
                       fmt(row.ape.mean_global).c_str(), fmt(row.ave.root).c_str(), fmt(row.ave.traj).c_str(),
                       fmt(row.ave.mean_local).c_str(), fmt(row.ave.mean_global).c_str(), fmt(row.foot_skating).c_str(),

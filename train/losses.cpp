@@ -211,25 +211,27 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
            latent_elements;
     l.latent = smooth_l1_sum(zt, zm) / latent_elements;
     l.total = o.text_rec_weight * l.rec_text + l.rec_motion + o.kl_weight * l.kl + o.latent_weight * l.latent;
+    const double frame_pairs = std::max(1.0, n.velocity_pairs);
     if (o.velocity_weight > 0) {
         l.velocity = (velocity_loss_sum(out_t, batch.features, batch.valid, constants.velocity_inv_std) +
                       velocity_loss_sum(out_m, batch.features, batch.valid, constants.velocity_inv_std)) /
-                     std::max(1.0, n.velocity_pairs);
+                     frame_pairs;
         l.total = l.total + o.velocity_weight * l.velocity;
     } else {
         l.velocity = torch::zeros({});
     }
-    // Computed whatever its weight, so that every run's log says how far its root paths drift.
+    // Computed whatever its weight, so that every run's log says how far its root paths drift
+    // (without a gradient when it is only logged).
     if (constants.feature_mean.defined()) {
         const auto& mean = constants.feature_mean;
         const auto& std = constants.feature_std;
-        const auto text = trajectory_loss_sum(out_t, batch.features, batch.valid, mean, std);
-        const auto motion = trajectory_loss_sum(out_m, batch.features, batch.valid, mean, std);
-        l.trajectory = (text + motion) / (2 * std::max(1.0, n.velocity_pairs));
-        if (o.trajectory_weight > 0)
-            l.total = l.total + o.trajectory_weight * (o.trajectory_motion_only
-                                                           ? motion / std::max(1.0, n.velocity_pairs)
-                                                           : l.trajectory);
+        const bool trained = o.trajectory_weight > 0;
+        const auto& f = batch.features;
+        const auto text = trajectory_loss_sum(trained ? out_t : out_t.detach(), f, batch.valid, mean, std);
+        const auto motion = trajectory_loss_sum(trained ? out_m : out_m.detach(), f, batch.valid, mean, std);
+        l.trajectory = (text + motion) / (2 * frame_pairs);
+        if (trained)
+            l.total = l.total + o.trajectory_weight * (o.trajectory_motion_only ? motion / frame_pairs : l.trajectory);
     } else {
         l.trajectory = torch::zeros({});
     }

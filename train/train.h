@@ -101,9 +101,9 @@ struct TrainOptions {
     // each frame's root velocity alone, so a small bias costs little there while it turns the
     // whole path: the motion path's root APE stayed near that of a random same-label motion.
     double trajectory_weight = 0.0;
-    // With trajectory_weight: the loss on the motion path only. On the text path it also pulls the
-    // samples of a sentence onto one path (lower diversity); on the motion path alone it teaches
-    // the decoder to integrate the root without that.
+    // With trajectory_weight: the loss on the motion path only, so that it does not pull the text
+    // samples of a sentence onto one path directly. Measured (model card, "The root path"): the
+    // samples' diversity falls as much as with both paths.
     bool trajectory_motion_only = false;
     // Not in the paper: the reconstruction loss of the wrists' and ankles' local coordinates (12 of
     // the 64 feature dims, both paths) counts this many times (1 = the paper's plain mean). A hand

@@ -39,14 +39,14 @@ std::string format_duration(double seconds);
 // InputError naming the flag of the first option out of range or in conflict with another.
 void check_options(const TrainOptions& o);
 
-// Everything train_temos reads from the data folder and the GloVe package.
-// Constants of the data that some losses need, computed once per run (undefined: not available,
-// those losses are 0).
+// Constants of the data that some losses need, computed once per run (load_training_data).
 struct LossConstants {
-    torch::Tensor velocity_inv_std;           // [64] for velocity_loss_sum
-    torch::Tensor feature_mean, feature_std;  // [64] the statistics batches are normalised with
+    torch::Tensor velocity_inv_std;  // [64] for velocity_loss_sum; needed by --velocity-weight
+    // [64] the statistics batches are normalised with; undefined: no root path loss (0).
+    torch::Tensor feature_mean, feature_std;
 };
 
+// Everything train_temos reads from the data folder and the GloVe package.
 struct TrainingData {
     MotionDataset ds;
     std::vector<int> train_clips, val_clips;

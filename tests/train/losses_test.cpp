@@ -81,7 +81,8 @@ TEST(Losses, TrajectoryLossIsTheDistanceBetweenTheIntegratedRootPaths) {
     ASSERT_GT(expected, 1.0);
     EXPECT_NEAR(trajectory_loss_sum(out, target, valid, mean, std).item<double>(), expected, 1e-3 * expected);
     // A path against itself: nothing but the offset under the square root (0.1 mm per frame).
-    EXPECT_NEAR(trajectory_loss_sum(target, target, valid, mean, std).item<double>(), 1e-4 * (T - 1 + valid_frames_of_second - 1), 1e-6);
+    const double compared_frames = (T - 1) + (valid_frames_of_second - 1);
+    EXPECT_NEAR(trajectory_loss_sum(target, target, valid, mean, std).item<double>(), 1e-4 * compared_frames, 1e-6);
 }
 
 // A tiny GloVe TEMOS (latent 16), as the trainer builds it.
@@ -163,15 +164,14 @@ TEST(Losses, TrajectoryWeightAddsTheRootPathLossOfBothPathsOrOfTheMotionPathOnly
     const Shard shard = make_shard(samples, 0, 1, stats, torch::randn({4, kGloveDim}), 16, 5);
     LossConstants constants;
     constants.feature_mean = torch::zeros({kNumFeatures});
-    constants.feature_std = torch::full({kNumFeatures}, 50.0f);  // 50 units per frame: metres in 10 frames
+    constants.feature_std = torch::full({kNumFeatures}, 50.0f);  // 50 units per frame: a metre in 20 frames
     const auto& b = shard.batch;
     const Losses plain = compute_losses(*model, shard, TrainOptions{}, constants);
     const double frames_after_the_first = 13 + 8;
     const double text = trajectory_loss_sum(plain.decoded_text, b.features, b.valid, constants.feature_mean,
                                             constants.feature_std).item<double>();
     ASSERT_GT(text, 0.1);
-    // Logged at weight 0 (the mean over both paths' frames), added to nothing.
-    EXPECT_GT(plain.trajectory.item<double>(), 0.5 * text / frames_after_the_first);
+    // At weight 0 it is logged (the mean over both paths' frames, below) and added to nothing.
     TrainOptions o;
     o.trajectory_weight = 2.0;
     const Losses both = compute_losses(*model, shard, o, constants);

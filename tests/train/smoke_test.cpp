@@ -75,8 +75,8 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
 
     // --decoder-film on top of it: the new modulation starts at zero (the decoder test shows that
     // this is the same function), trains (here with the wrists and ankles weighted in the loss, the
-    // text path on the best of 3 samples and the root path loss), and the bundle says so. The other way round, and a resume with a different decoder, are
-    // refused.
+    // text path on the best of 3 samples and the root path loss), and the bundle says so. The
+    // other way round, and a resume with a different decoder, are refused.
     const std::string film = dir + "/film";
     const std::string film_cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --cache " + dir +
                                  "/cache.bin --glove " + glove + " --max-minutes 0.1 --threads 1 --decoder-film";
@@ -150,13 +150,20 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     // At --fact 0 a sample is the latent mean: that row's APE and AVE columns are the sample's.
     const size_t centre = log.find("TEMOS, test sentences, latent mean (z = mu)");
     ASSERT_NE(centre, std::string::npos) << log;
-    const size_t columns = 44, width = 8 * 8;  // the name's column, then APE and AVE, 4 columns each
-    EXPECT_EQ(log.substr(centre + columns, width), line.substr(columns, width)) << log;
+    const size_t columns = 46, width = 8 * 8;  // the name's column, then APE and AVE, 4 columns each
+    const std::string centre_columns = log.substr(centre + columns, width);
+    EXPECT_EQ(centre_columns, line.substr(columns, width)) << log;
     // The motion path has a row in the APE table as well as in the body-motion table.
     const size_t path_row = log.find("TEMOS motion path: real encoded, mean decoded");
     ASSERT_NE(path_row, std::string::npos) << log;
     EXPECT_NE(log.find("TEMOS motion path: real encoded, mean decoded", path_row + 1), std::string::npos) << log;
     EXPECT_NE(log.find("root path per content label"), std::string::npos) << log;
+    // At the default spread the latent mean stays the mean.
+    std::string default_fact_log;
+    ASSERT_EQ(test::run_command(eval_cmd, &default_fact_log), 0) << default_fact_log;
+    const size_t default_centre = default_fact_log.find("TEMOS, test sentences, latent mean (z = mu)");
+    ASSERT_NE(default_centre, std::string::npos) << default_fact_log;
+    EXPECT_EQ(default_fact_log.substr(default_centre + columns, width), centre_columns) << default_fact_log;
     EXPECT_NE(log.find("held-out phrasings"), std::string::npos) << log;
     EXPECT_NE(log.find("mean of 2 1-D conv recognisers (seeds 7..8)"), std::string::npos) << log;
     EXPECT_NE(log.find("action accuracy per content label"), std::string::npos) << log;

@@ -387,14 +387,13 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         g.seed = o.seed;
         g.samples = N;
         g.fact = o.fact;
-        samples.push_back(model->generate(sentence, g).motions);
+        Generation test = model->generate(sentence, g);
+        samples.push_back(std::move(test.motions));
         gen1.push_back(samples.back()[0]);
         held_samples.push_back(model->generate(held_sentence, g).motions);
         held.push_back(held_samples.back()[0]);
-        GenerateOptions centre = g;
-        centre.samples = 1;
-        centre.fact = 0.0;
-        latent_mean.push_back(model->generate(sentence, centre).motions[0]);
+        // The centre of the same encoding's distribution (z = mu), without encoding the text again.
+        latent_mean.push_back(model->decode({test.text.latent.mu}, T)[0]);
         stat.push_back(static_pose(T));
         motion_path.push_back(model->decode({model->encode_motion(gt.back()).mu}, T)[0]);
         const auto& pool = train_by_content.at(c.content);

@@ -64,6 +64,8 @@ const char* kTrainUsage =
     "                      the decoded root velocities and heading changes (default 0, as the paper)\n"
     "  --trajectory-motion-only  that loss on the motion path only (it lowers the diversity of\n"
     "                      the samples as much as on both paths, see the model card)\n"
+    "  --trajectory-of-means  that loss on the decodes of the latent means instead of the\n"
+    "                      samples, so that it does not narrow the samples' spread\n"
     "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
     "                      loss (default 1, as the paper)\n"
     "  --text-samples K    train the text path on the best of K latent samples per clip (default 1,\n"
@@ -386,6 +388,8 @@ int run_train(const std::vector<std::string>& args) {
             o.trajectory_weight = r.real(a, 0.0, 1000.0);
         } else if (a == "--trajectory-motion-only") {
             o.trajectory_motion_only = true;
+        } else if (a == "--trajectory-of-means") {
+            o.trajectory_of_means = true;
         } else if (a == "--limb-weight") {
             o.limb_weight = r.real(a, 0.001, 1000.0);
         } else if (a == "--text-samples") {

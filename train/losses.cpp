@@ -226,12 +226,27 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
         const auto& mean = constants.feature_mean;
         const auto& std = constants.feature_std;
         const bool trained = o.trajectory_weight > 0;
+        const bool on_samples = trained && !o.trajectory_of_means;
         const auto& f = batch.features;
-        const auto text = trajectory_loss_sum(trained ? out_t : out_t.detach(), f, batch.valid, mean, std);
-        const auto motion = trajectory_loss_sum(trained ? out_m : out_m.detach(), f, batch.valid, mean, std);
+        const auto path_loss = [&](const torch::Tensor& out) {
+            return trajectory_loss_sum(out, f, batch.valid, mean, std);
+        };
+        const auto text = path_loss(on_samples ? out_t : out_t.detach());
+        const auto motion = path_loss(on_samples ? out_m : out_m.detach());
+        // The logged term is always the samples' (comparable between runs); the trained one may be
+        // the means'.
         l.trajectory = (text + motion) / (2 * frame_pairs);
-        if (trained)
-            l.total = l.total + o.trajectory_weight * (o.trajectory_motion_only ? motion / frame_pairs : l.trajectory);
+        if (trained) {
+            const auto decode_mean = [&](const torch::Tensor& mu) {
+                return model.motiondecoder->forward(mu, batch.valid, query_positions(model, batch, mu));
+            };
+            const auto trained_motion = on_samples ? motion : path_loss(decode_mean(dm.mu));
+            const auto trained_text = o.trajectory_motion_only ? torch::zeros({})
+                                      : on_samples             ? text
+                                                               : path_loss(decode_mean(dt.mu));
+            const double paths = o.trajectory_motion_only ? 1 : 2;
+            l.total = l.total + o.trajectory_weight * (trained_text + trained_motion) / (paths * frame_pairs);
+        }
     } else {
         l.trajectory = torch::zeros({});
     }

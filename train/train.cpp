@@ -348,7 +348,8 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
         if (o.text_samples > 1) s << "; text path trained on the best of " << o.text_samples << " samples";
         if (o.trajectory_weight > 0)
             s << "; root path loss weighted x" << o.trajectory_weight
-              << (o.trajectory_motion_only ? " (motion path only)" : "");
+              << (o.trajectory_motion_only ? " (motion path only)" : "")
+              << (o.trajectory_of_means ? " on the latent means' decodes" : "");
         log(s.str());
     }
 

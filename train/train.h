@@ -105,6 +105,11 @@ struct TrainOptions {
     // samples of a sentence onto one path directly. Measured (model card, "The root path"): the
     // samples' diversity falls as much as with both paths.
     bool trajectory_motion_only = false;
+    // With trajectory_weight: the loss on the decodes of the latent means (z = mu of each path)
+    // instead of the samples. On the samples it also rewards a narrower posterior (a sample far
+    // from the mean drifts further), and through the KL terms a narrower text distribution:
+    // fewer distinct samples per sentence. On the means it only moves where they are centred.
+    bool trajectory_of_means = false;
     // Not in the paper: the reconstruction loss of the wrists' and ankles' local coordinates (12 of
     // the 64 feature dims, both paths) counts this many times (1 = the paper's plain mean). A hand
     // that should wave but stays still costs a few dims of one arm, so the plain mean lets a

@@ -101,6 +101,8 @@ void check_options(const TrainOptions& o) {
         throw InputError("--trajectory-weight: expected >= 0");
     if (o.trajectory_motion_only && o.trajectory_weight == 0)
         throw InputError("--trajectory-motion-only: needs --trajectory-weight");
+    if (o.trajectory_of_means && o.trajectory_weight == 0)
+        throw InputError("--trajectory-of-means: needs --trajectory-weight");
     if (!(o.limb_weight > 0 && std::isfinite(o.limb_weight))) throw InputError("--limb-weight: expected > 0");
     if (o.text_samples < 1 || o.text_samples > 64) throw InputError("--text-samples: expected 1..64");
     if (!(o.mirror_probability >= 0 && o.mirror_probability <= 1)) throw InputError("--mirror: expected 0..1");
@@ -201,6 +203,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--warmup-steps", o.warmup_steps}, {"--lr-decay-epochs", o.lr_decay_epochs}, {"--lr-min", o.lr_min},
             {"--velocity-weight", o.velocity_weight}, {"--trajectory-weight", o.trajectory_weight},
             {"--trajectory-motion-only", o.trajectory_motion_only},
+            {"--trajectory-of-means", o.trajectory_of_means},
             {"--limb-weight", o.limb_weight},
             {"--text-samples", o.text_samples},
             {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},

@@ -147,7 +147,7 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
     EXPECT_LT(best.rec_text.item<double>(), 0.99 * (errors[0].sum().item<double>() / (4.0 * 20 * kNumFeatures)));
 }
 
-TEST(Losses, TrajectoryWeightAddsTheRootPathLossOfBothPathsOrOfTheMotionPathOnly) {
+TEST(Losses, TrajectoryWeightAddsTheRootPathLossOfBothPathsOfTheMotionPathOrOfTheMeans) {
     torch::manual_seed(4);
     net::TemosNet model(tiny_glove_arch());
     model->eval();
@@ -180,6 +180,20 @@ TEST(Losses, TrajectoryWeightAddsTheRootPathLossOfBothPathsOrOfTheMotionPathOnly
     const Losses motion = compute_losses(*model, shard, o, constants);
     const double motion_part = 2 * plain.trajectory.item<double>() - text / frames_after_the_first;
     EXPECT_NEAR(motion.total.item<double>() - plain.total.item<double>(), 2.0 * motion_part, 1e-4);
+    // On the latent means' decodes: with no noise the samples are the means, so the total is the
+    // samples' one; with noise it is another, and the logged term stays the samples'.
+    o.trajectory_motion_only = false;
+    const Losses on_samples = compute_losses(*model, shard, o, constants);
+    o.trajectory_of_means = true;
+    const Losses on_means = compute_losses(*model, shard, o, constants);
+    EXPECT_GT(std::abs(on_means.total.item<double>() - on_samples.total.item<double>()), 1e-3);
+    EXPECT_NEAR(on_means.trajectory.item<double>(), plain.trajectory.item<double>(), 1e-6);
+    Shard noiseless = shard;
+    noiseless.noise_text = torch::zeros_like(shard.noise_text);
+    noiseless.noise_motion = torch::zeros_like(shard.noise_motion);
+    const double means_total = compute_losses(*model, noiseless, o, constants).total.item<double>();
+    o.trajectory_of_means = false;
+    EXPECT_NEAR(means_total, compute_losses(*model, noiseless, o, constants).total.item<double>(), 1e-5);
     // Without the data's statistics there is no loss.
     EXPECT_EQ(compute_losses(*model, shard, o, {}).trajectory.item<double>(), 0.0);
 }

@@ -80,9 +80,10 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     const std::string film = dir + "/film";
     const std::string film_cmd = std::string(TEMOS_VIZ_BINARY) + " train --quick --data " + folder + " --cache " + dir +
                                  "/cache.bin --glove " + glove + " --max-minutes 0.1 --threads 1 --decoder-film";
-    const std::string film_flags = " --limb-weight 4 --text-samples 3 --trajectory-weight 0.1 --trajectory-motion-only";
+    const std::string film_flags = " --limb-weight 4 --text-samples 3 --trajectory-weight 0.1 --trajectory-motion-only "
+                                   "--trajectory-of-means";
     ASSERT_EQ(test::run_command(film_cmd + film_flags + " --init " + out + " --out " + film, &log), 0) << log;
-    EXPECT_NE(log.find("root path loss weighted x0.1 (motion path only)"), std::string::npos) << log;
+    EXPECT_NE(log.find("root path loss weighted x0.1 (motion path only) on the latent means' decodes"), std::string::npos) << log;
     EXPECT_NE(log.find("val trajectory "), std::string::npos) << log;
     EXPECT_NE(log.find("wrists' and ankles' reconstruction weighted x4"), std::string::npos) << log;
     EXPECT_NE(log.find("text path trained on the best of 3 samples"), std::string::npos) << log;
@@ -122,6 +123,8 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("--tempo-range: needs --decoder-tempo"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --trajectory-motion-only --out " + dir + "/nomotion", &log), 2) << log;
     EXPECT_NE(log.find("--trajectory-motion-only: needs --trajectory-weight"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --trajectory-of-means --out " + dir + "/nomeans", &log), 2) << log;
+    EXPECT_NE(log.find("--trajectory-of-means: needs --trajectory-weight"), std::string::npos) << log;
     EXPECT_EQ(
         test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + warp + " --out " + dir + "/rerange", &log),
         2)

@@ -227,6 +227,8 @@ BundleConfig parse_bundle_config(const std::string& json_text, const std::string
         c.texts.reference_sentences = texts.strings("reference_sentences");
         c.texts.training_words = texts.strings("training_words");
     }
+    if (top.has("sampling"))
+        c.sampling.text_sigma_scale = top.sub("sampling").number("text_sigma_scale", 1e-3, 100.0);
     return c;
 }
 
@@ -267,6 +269,7 @@ std::string bundle_config_to_json(const BundleConfig& c) {
     if (!c.texts.reference_sentences.empty() || !c.texts.training_words.empty())
         root["texts"] = {{"reference_sentences", c.texts.reference_sentences},
                          {"training_words", c.texts.training_words}};
+    if (c.sampling.text_sigma_scale != 1.0) root["sampling"] = {{"text_sigma_scale", c.sampling.text_sigma_scale}};
     return root.dump(2) + "\n";
 }
 

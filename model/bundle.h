@@ -124,6 +124,15 @@ struct TextsConfig {
     std::vector<std::string> training_words;
 };
 
+// How the bundle's text distributions are sampled (optional; absent: as trained).
+struct SamplingConfig {
+    // Every text encoding's sigma is this many times the network's (logvar + 2 ln s), so that
+    // `fact` 1 draws at this spread. The KL terms pull a sentence's distribution towards that of
+    // each of its motions, which makes the samples of a sentence spread less than its real
+    // motions do; a scale chosen on the validation split gives them back their spread.
+    double text_sigma_scale = 1.0;
+};
+
 struct BundleConfig {
     int format_version = kBundleFormatVersion;
     ArchitectureConfig architecture;
@@ -135,6 +144,7 @@ struct BundleConfig {
     // Name of the weights file inside the bundle.
     std::string weights_file = "weights.safetensors";
     TextsConfig texts;  // empty when the bundle does not say (converted official checkpoints)
+    SamplingConfig sampling;
 };
 
 // config.json <-> BundleConfig. parse throws InputError "<origin>: field 'x.y': ..." for missing,

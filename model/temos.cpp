@@ -90,8 +90,11 @@ struct Temos::Impl {
         return z;
     }
 
-    LatentGaussian to_gaussian(const net::LatentDistribution& d, int64_t row) const {
-        auto mu = d.mu[row].contiguous(), logvar = d.logvar[row].contiguous();
+    // `sigma_scale` multiplies sigma (adds 2 ln of it to logvar): the bundle's text_sigma_scale for
+    // text encodings, 1 for motions.
+    LatentGaussian to_gaussian(const net::LatentDistribution& d, int64_t row, double sigma_scale = 1.0) const {
+        auto mu = d.mu[row].contiguous();
+        auto logvar = (d.logvar[row] + 2 * std::log(sigma_scale)).contiguous();
         auto sigma = torch::exp(logvar / 2).contiguous();
         LatentGaussian g;
         g.mu.assign(mu.data_ptr<float>(), mu.data_ptr<float>() + mu.numel());
@@ -135,7 +138,7 @@ struct Temos::Impl {
         for (size_t i = 0; i < out.tokens.ids.size(); ++i) ids[0][static_cast<int64_t>(i)] = out.tokens.ids[i];
         c10::InferenceMode guard;
         auto dist = net->textencoder->forward(ids);  // B = 1: no padding, no mask
-        out.latent = to_gaussian(dist, 0);
+        out.latent = to_gaussian(dist, 0, bundle.config.sampling.text_sigma_scale);
         return out;
     }
 
@@ -258,8 +261,10 @@ std::string Temos::summary() const {
     std::ostringstream s;
     s << "TEMOS, text encoder " << a.text_kind << " (width " << a.text_width << "), latent " << a.latent_dim << ", "
       << a.num_layers << " layers x " << a.num_heads << " heads, ff " << a.ff_size
-      << decoder_queries_description(a) << "; "
-      << impl_->bundle.config.provenance;
+      << decoder_queries_description(a);
+    const double scale = impl_->bundle.config.sampling.text_sigma_scale;
+    if (scale != 1.0) s << ", text sigma x" << scale;
+    s << "; " << impl_->bundle.config.provenance;
     return s.str();
 }
 
@@ -292,7 +297,8 @@ std::vector<EncodedText> Temos::encode_texts(const std::vector<std::string>& tex
         }
     c10::InferenceMode guard;
     auto dist = impl_->net->textencoder->forward(ids, valid);
-    for (int64_t b = 0; b < B; ++b) out[b].latent = impl_->to_gaussian(dist, b);
+    for (int64_t b = 0; b < B; ++b)
+        out[b].latent = impl_->to_gaussian(dist, b, impl_->bundle.config.sampling.text_sigma_scale);
     return out;
 }
 

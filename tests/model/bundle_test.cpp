@@ -103,6 +103,12 @@ TEST(Bundle, ConfigRoundTripsExactly) {
         return j.dump();
     }();
     EXPECT_EQ(tv::parse_bundle_config(old_tempo, "mem").architecture.decoder_tempo_range, 2.0);
+    // The text sigma scale is written when it is not 1, and read back.
+    EXPECT_EQ(text.find("sampling"), std::string::npos);
+    tv::BundleConfig scaled = c;
+    scaled.sampling.text_sigma_scale = 1.3;
+    EXPECT_EQ(tv::parse_bundle_config(tv::bundle_config_to_json(scaled), "mem").sampling.text_sigma_scale, 1.3);
+    EXPECT_EQ(tv::parse_bundle_config(text, "mem").sampling.text_sigma_scale, 1.0);
     // Bundles written before the field existed have the release's decoder.
     EXPECT_EQ(tv::parse_bundle_config(edited([](json& j) { j["architecture"].erase("decoder_queries"); }), "m")
                   .architecture.decoder_queries,
@@ -147,6 +153,10 @@ TEST(Bundle, ConfigErrorsNameTheField) {
                "field 'features.mean[5]': must be a number");
     EXPECT_HAS(parse_error([](json& j) { j["features"]["mean"][5] = 1e300; }),
                "field 'features.mean[5]': not finite");
+    EXPECT_HAS(parse_error([](json& j) { j["sampling"]["text_sigma_scale"] = 0; }),
+               "field 'sampling.text_sigma_scale': 0.000000 is outside");
+    EXPECT_HAS(parse_error([](json& j) { j["sampling"] = json::object(); }),
+               "field 'sampling.text_sigma_scale': missing");
     EXPECT_HAS(parse_error([](json& j) { j["format_version"] = 99; }),
                "field 'format_version': 99 is newer than this program reads");
     EXPECT_HAS(parse_error([](json& j) { j["format"] = "something"; }), "field 'format'");

@@ -296,7 +296,7 @@ TEST(TemosNet, TrainModeHasDropoutAndGradientsEvalIsDeterministic) {
 
 // ---- the API on a tiny bundle -------------------------------------------------------------------
 
-std::string write_tiny_bundle(const std::string& name) {
+std::string write_tiny_bundle(const std::string& name, double text_sigma_scale = 1.0) {
     const std::string dir = tv::test::make_temp_dir(name);
     TemosArch arch = tiny_arch();
     torch::manual_seed(11);
@@ -324,6 +324,7 @@ std::string write_tiny_bundle(const std::string& name) {
     c.features.mean.assign(stats.mean.begin(), stats.mean.end());
     c.features.std.assign(stats.std.begin(), stats.std.end());
     c.provenance = "random weights (decoder_test)";
+    c.sampling.text_sigma_scale = text_sigma_scale;
     tv::write_bundle(dir, c, w);
     std::ofstream(dir + "/vocab.txt") << "[PAD]\n[UNK]\n[CLS]\n[SEP]\na\nperson\nwalks\nforward\nruns\n.\n##s\nrun\n";
     return dir;
@@ -367,6 +368,34 @@ TEST(TemosApi, GeneratesStackableSeededSamples) {
     auto z = model->sample_latents(model->encode_text("a person walks forward").latent, so);
     auto d = model->decode(z, 30);
     EXPECT_NEAR(d[1].joints[77].x, m[1].joints[77].x, 1e-4);
+}
+
+TEST(TemosApi, TextSigmaScaleWidensTextEncodingsAndNotMotions) {
+    auto plain = tv::Temos::load(write_tiny_bundle("tiny_sigma1"));
+    auto wide = tv::Temos::load(write_tiny_bundle("tiny_sigma2", 2.0));
+    EXPECT_NE(wide->summary().find("text sigma x2;"), std::string::npos) << wide->summary();
+    const auto a = plain->encode_text("a person walks"), b = wide->encode_text("a person walks");
+    const auto batch = wide->encode_texts({"a person runs", "a person walks"});
+    ASSERT_EQ(a.latent.sigma.size(), 16u);
+    for (size_t d = 0; d < a.latent.sigma.size(); ++d) {
+        EXPECT_FLOAT_EQ(b.latent.mu[d], a.latent.mu[d]);
+        EXPECT_FLOAT_EQ(b.latent.sigma[d], 2 * a.latent.sigma[d]);
+        EXPECT_NEAR(b.latent.logvar[d], a.latent.logvar[d] + 2 * std::log(2.0), 1e-5);
+        EXPECT_NEAR(batch[1].latent.sigma[d], b.latent.sigma[d], 1e-5);
+    }
+    // fact 1 of the wide bundle draws what fact 2 of the plain one draws.
+    tv::GenerateOptions o;
+    o.samples = 2;
+    o.seed = 3;
+    o.frames = 12;
+    const auto wide_motions = wide->generate("a person walks", o).motions;
+    o.fact = 2;
+    const auto plain_motions = plain->generate("a person walks", o).motions;
+    EXPECT_NEAR(wide_motions[1].joints[100].x, plain_motions[1].joints[100].x, 1e-3);
+    // Motions are encoded as trained.
+    const auto motion = plain_motions[0];
+    const auto m_plain = plain->encode_motion(motion), m_wide = wide->encode_motion(motion);
+    for (size_t d = 0; d < m_plain.sigma.size(); ++d) EXPECT_FLOAT_EQ(m_wide.sigma[d], m_plain.sigma[d]);
 }
 
 TEST(TemosApi, InterpolationEndsAtItsEndpoints) {

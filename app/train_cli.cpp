@@ -65,7 +65,7 @@ const char* kTrainUsage =
     "  --trajectory-motion-only  that loss on the motion path only (it lowers the diversity of\n"
     "                      the samples as much as on both paths, see the model card)\n"
     "  --trajectory-of-means  that loss on the decodes of the latent means instead of the\n"
-    "                      samples, so that it does not narrow the samples' spread\n"
+    "                      samples (diversity falls as much; see the model card)\n"
     "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
     "                      loss (default 1, as the paper)\n"
     "  --text-samples K    train the text path on the best of K latent samples per clip (default 1,\n"

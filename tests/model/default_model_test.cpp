@@ -46,7 +46,7 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     const double wave = mean_travel(*model, "a person waves the left hand");
     const double raise = mean_travel(*model, "someone raises both hands");
     // Real Bandai Namco walks cover about 670 units/s (3,300 in these 4.96 s), runs about 2,100 (3.1x).
-    // The model walks at about the real speed (3,243) but runs cover only 4,686, 1.44x its walk:
+    // The model walks at about the real speed (3,399) but runs cover only 4,318, 1.27x its walk:
     // runs must at least cover more ground (the model card lists the root-speed shortfall of runs).
     EXPECT_GT(walk, 2500.0);
     EXPECT_GT(run, 1.2 * walk);

@@ -101,7 +101,8 @@ const char* kEvalUsage =
     "  --split S           train, val or test (default test)\n"
     "  --samples N         samples per text for average/best/worst and diversity (default 10)\n"
     "  --seed S            (default 0)      --threads N  (default 2)\n"
-    "  --fact F            sample z = mu + F * sigma * eps (default 1, the paper's; 0: the mean)\n"
+    "  --fact F            sample z = mu + F * sigma * eps (default 1, the paper's; 0: the mean;\n"
+    "                      sigma is the bundle's, times its sampling.text_sigma_scale)\n"
     "  --cache FILE        dataset cache    --limit N  evaluate at most N clips (quick checks)\n"
     "  --recognisers K     action recognisers averaged for the accuracy (default 5, seeds 7..)\n"
     "  --markdown FILE     also write the table as Markdown\n";

@@ -127,9 +127,9 @@ struct TextsConfig {
 // How the bundle's text distributions are sampled (optional; absent: as trained).
 struct SamplingConfig {
     // Every text encoding's sigma is this many times the network's (logvar + 2 ln s), so that
-    // `fact` 1 draws at this spread. The KL terms pull a sentence's distribution towards that of
-    // each of its motions, which makes the samples of a sentence spread less than its real
-    // motions do; a scale chosen on the validation split gives them back their spread.
+    // `fact` 1 draws at this spread; motions are encoded as trained. A model whose samples of a
+    // sentence spread less than wanted can be widened after training with a scale chosen on the
+    // validation split (the default model: 1.3, diversity 0.112 -> 0.146 m there).
     double text_sigma_scale = 1.0;
 };
 

@@ -25,7 +25,7 @@ void save_torch_atomically(const std::function<void(const std::string&)>& save, 
 
 }  // namespace
 
-void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
+double init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
     const ModelBundle bundle = load_bundle(o.init_from);
     const auto& a = bundle.config.architecture;
     if (a.num_layers != o.arch.layers || a.latent_dim != o.arch.latent || a.ff_size != o.arch.ff ||
@@ -55,6 +55,7 @@ void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o) {
             throw InputError("--init: " + o.init_from + ": tensor '" + p.key() + "' has the wrong shape");
         net::copy_bundle_tensor(bundle.weights, p.key(), p.value());
     }
+    return bundle.config.sampling.text_sigma_scale;
 }
 
 SafeTensorsWriter weights_writer(net::TemosNetImpl& model, bool float16) {

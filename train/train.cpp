@@ -314,8 +314,11 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
     CheckpointState start;
     on_writer(comm, "start", [&] {
         if (!o.init_from.empty()) {
-            init_from_bundle(*model, o);
+            const double text_sigma_scale = init_from_bundle(*model, o);
             log("init: weights from " + o.init_from);
+            if (text_sigma_scale != 1.0)
+                log("init: its text sigma scale (" + nlohmann::json(text_sigma_scale).dump() +
+                    ") is not carried over: the new bundle samples as trained");
         }
         if (o.resume) {
             // The loaded state carries the old learning rate; the options' one (and schedule, set

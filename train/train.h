@@ -106,10 +106,10 @@ struct TrainOptions {
     // samples' diversity falls as much as with both paths.
     bool trajectory_motion_only = false;
     // With trajectory_weight: the loss on the decodes of the latent means (z = mu of each path)
-    // instead of the samples, which on the samples also rewards a narrower posterior. Measured
-    // (model card, "The root path"): the samples' diversity falls about as much as on the samples,
-    // at a slightly lower root APE; the default model widens its text distributions again
-    // (sampling.text_sigma_scale).
+    // instead of the samples, in case the loss on the samples narrowed them by rewarding a narrower
+    // posterior. Measured (model card, "The root path"): it does not keep them apart, the samples'
+    // diversity falls about as much, at a slightly lower root APE; the default model widens its
+    // text distributions again (sampling.text_sigma_scale).
     bool trajectory_of_means = false;
     // Not in the paper: the reconstruction loss of the wrists' and ankles' local coordinates (12 of
     // the 64 feature dims, both paths) counts this many times (1 = the paper's plain mean). A hand

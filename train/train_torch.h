@@ -215,8 +215,9 @@ LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shar
 
 // [SECTION] Files (train/checkpoint.cpp)
 
-// --init: copies every parameter of a bundle of the same architecture into the model.
-void init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o);
+// --init: copies every parameter of a bundle of the same architecture into the model. Returns the
+// bundle's text sigma scale, which the new bundle does not carry over (it samples as trained).
+double init_from_bundle(net::TemosNetImpl& model, const TrainOptions& o);
 
 // The model's parameters as safetensors (float16 or float32, official names).
 SafeTensorsWriter weights_writer(net::TemosNetImpl& model, bool float16);

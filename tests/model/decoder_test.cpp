@@ -391,7 +391,11 @@ TEST(TemosApi, TextSigmaScaleWidensTextEncodingsAndNotMotions) {
     const auto wide_motions = wide->generate("a person walks", o).motions;
     o.fact = 2;
     const auto plain_motions = plain->generate("a person walks", o).motions;
-    EXPECT_NEAR(wide_motions[1].joints[100].x, plain_motions[1].joints[100].x, 1e-3);
+    for (size_t i = 0; i < wide_motions.size(); ++i)
+        for (size_t j = 0; j < wide_motions[i].joints.size(); ++j) {
+            EXPECT_NEAR(wide_motions[i].joints[j].x, plain_motions[i].joints[j].x, 1e-3);
+            EXPECT_NEAR(wide_motions[i].joints[j].z, plain_motions[i].joints[j].z, 1e-3);
+        }
     // Motions are encoded as trained.
     const auto motion = plain_motions[0];
     const auto m_plain = plain->encode_motion(motion), m_wide = wide->encode_motion(motion);

@@ -36,6 +36,9 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     auto model = Temos::load(dir);
     EXPECT_EQ(model->config().text_encoder.kind, TextEncoderKind::kGlove);
     EXPECT_NE(model->config().provenance.find("Bandai Namco"), std::string::npos);
+    // Its samples are drawn 1.3 times wider than the network's sigma (chosen on the validation
+    // split); without it they would spread less than the model card says.
+    EXPECT_EQ(model->config().sampling.text_sigma_scale, 1.3);
 
     const TextTokens t = model->tokenize("A person zorblaxes forward");
     EXPECT_EQ(t.unknown_words, std::vector<std::string>{"zorblaxes"});

@@ -90,8 +90,7 @@ struct Temos::Impl {
         return z;
     }
 
-    // `sigma_scale` multiplies sigma (adds 2 ln of it to logvar): the bundle's text_sigma_scale for
-    // text encodings, 1 for motions.
+    // `sigma_scale` multiplies sigma (adds 2 ln of it to logvar); motions are encoded with 1.
     LatentGaussian to_gaussian(const net::LatentDistribution& d, int64_t row, double sigma_scale = 1.0) const {
         auto mu = d.mu[row].contiguous();
         auto logvar = (d.logvar[row] + 2 * std::log(sigma_scale)).contiguous();
@@ -101,6 +100,11 @@ struct Temos::Impl {
         g.logvar.assign(logvar.data_ptr<float>(), logvar.data_ptr<float>() + logvar.numel());
         g.sigma.assign(sigma.data_ptr<float>(), sigma.data_ptr<float>() + sigma.numel());
         return g;
+    }
+
+    // A text encoding's row: its sigma widened by the bundle's text_sigma_scale.
+    LatentGaussian text_gaussian(const net::LatentDistribution& d, int64_t row) const {
+        return to_gaussian(d, row, bundle.config.sampling.text_sigma_scale);
     }
 
     std::vector<std::vector<float>> decode_normalised(const std::vector<std::vector<float>>& latents, int frames) {
@@ -138,7 +142,7 @@ struct Temos::Impl {
         for (size_t i = 0; i < out.tokens.ids.size(); ++i) ids[0][static_cast<int64_t>(i)] = out.tokens.ids[i];
         c10::InferenceMode guard;
         auto dist = net->textencoder->forward(ids);  // B = 1: no padding, no mask
-        out.latent = to_gaussian(dist, 0, bundle.config.sampling.text_sigma_scale);
+        out.latent = text_gaussian(dist, 0);
         return out;
     }
 
@@ -297,8 +301,7 @@ std::vector<EncodedText> Temos::encode_texts(const std::vector<std::string>& tex
         }
     c10::InferenceMode guard;
     auto dist = impl_->net->textencoder->forward(ids, valid);
-    for (int64_t b = 0; b < B; ++b)
-        out[b].latent = impl_->to_gaussian(dist, b, impl_->bundle.config.sampling.text_sigma_scale);
+    for (int64_t b = 0; b < B; ++b) out[b].latent = impl_->text_gaussian(dist, b);
     return out;
 }
 

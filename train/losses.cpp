@@ -92,6 +92,11 @@ private:
     bool was_training_;
 };
 
+// The batch decoded from latents z [rows, latent] at its query positions.
+torch::Tensor decode_batch(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z) {
+    return model.motiondecoder->forward(z, b.valid, query_positions(model, b, z));
+}
+
 // Best-of-K text sampling (--text-samples): of the shard's K text noises per clip, the one whose
 // decoding reconstructs the clip best, [rows, latent]. Chosen without gradient and with the decoder
 // in evaluation mode (no dropout), so the choice depends on the noise alone; one noise at a time,
@@ -104,8 +109,7 @@ torch::Tensor best_text_noise(net::TemosNetImpl& model, const Shard& shard, cons
     const auto& b = shard.batch;
     const auto error_of = [&](const torch::Tensor& noise) {  // [R]
         const auto z = mu + sigma * noise;
-        return reconstruction_errors(model.motiondecoder->forward(z, b.valid, query_positions(model, b, z)), b.features,
-                                     dim_weights);
+        return reconstruction_errors(decode_batch(model, b, z), b.features, dim_weights);
     };
     auto best_noise = shard.noise_text;
     auto best_error = error_of(best_noise);
@@ -192,8 +196,8 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
                                 : shard.noise_text;
     const auto zt = dt.mu + torch::exp(dt.logvar / 2) * noise_text;
     const auto zm = dm.mu + torch::exp(dm.logvar / 2) * shard.noise_motion;
-    const auto out_t = model.motiondecoder->forward(zt, batch.valid, query_positions(model, batch, zt));
-    const auto out_m = model.motiondecoder->forward(zm, batch.valid, query_positions(model, batch, zm));
+    const auto out_t = decode_batch(model, batch, zt);
+    const auto out_m = decode_batch(model, batch, zm);
     // Each term is this shard's part of the global batch's mean: summed over the shard and divided
     // by the global count, so that the ranks' terms (and gradients) add up to the mean over the
     // whole global batch. With one rank these are the plain means of the paper's recipe.
@@ -237,15 +241,13 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
         // the means'.
         l.trajectory = (text + motion) / (2 * frame_pairs);
         if (trained) {
-            const auto decode_mean = [&](const torch::Tensor& mu) {
-                return model.motiondecoder->forward(mu, batch.valid, query_positions(model, batch, mu));
+            const auto trained_term = [&](const torch::Tensor& samples_term, const torch::Tensor& mu) {
+                return on_samples ? samples_term : path_loss(decode_batch(model, batch, mu));
             };
-            const auto trained_motion = on_samples ? motion : path_loss(decode_mean(dm.mu));
-            const auto trained_text = o.trajectory_motion_only ? torch::zeros({})
-                                      : on_samples             ? text
-                                                               : path_loss(decode_mean(dt.mu));
-            const double paths = o.trajectory_motion_only ? 1 : 2;
-            l.total = l.total + o.trajectory_weight * (trained_text + trained_motion) / (paths * frame_pairs);
+            const auto motion_term = trained_term(motion, dm.mu);
+            l.total = l.total + o.trajectory_weight * (o.trajectory_motion_only
+                                                           ? motion_term / frame_pairs
+                                                           : (trained_term(text, dt.mu) + motion_term) / (2 * frame_pairs));
         }
     } else {
         l.trajectory = torch::zeros({});

@@ -66,6 +66,8 @@ const char* kTrainUsage =
     "                      the samples as much as on both paths, see the model card)\n"
     "  --trajectory-of-means  that loss on the decodes of the latent means instead of the\n"
     "                      samples (diversity falls as much; see the model card)\n"
+    "  --trajectory-energy the text path's root path loss as the energy score of two samples\n"
+    "                      (near the real path, apart from each other; needs --text-samples 2+)\n"
     "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
     "                      loss (default 1, as the paper)\n"
     "  --text-samples K    train the text path on the best of K latent samples per clip (default 1,\n"
@@ -391,6 +393,8 @@ int run_train(const std::vector<std::string>& args) {
             o.trajectory_motion_only = true;
         } else if (a == "--trajectory-of-means") {
             o.trajectory_of_means = true;
+        } else if (a == "--trajectory-energy") {
+            o.trajectory_energy = true;
         } else if (a == "--limb-weight") {
             o.limb_weight = r.real(a, 0.001, 1000.0);
         } else if (a == "--text-samples") {

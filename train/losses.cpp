@@ -54,18 +54,38 @@ torch::Tensor integrated_trajectory(const torch::Tensor& f, const torch::Tensor&
     return torch::stack({torch::cumsum(vx * c + vz * s, 1), torch::cumsum(-vx * s + vz * c, 1)}, 2);
 }
 
+// Frame 0 contributes nothing, as in the inverse transform; padded frames neither.
+torch::Tensor moving_frames(const torch::Tensor& valid) {
+    auto moves = valid.to(torch::kFloat32).clone();
+    moves.select(1, 0).zero_();
+    return moves;
+}
+
+// Sum over the moving frames of the distance, metres, between two root paths [N, T, 2] (units).
+torch::Tensor path_distance_sum(const torch::Tensor& a, const torch::Tensor& b, const torch::Tensor& moves) {
+    const auto d = (a - b) / kMetricsUnitsPerMetre;
+    // The square root's gradient stays finite at 0 with the small offset (0.1 mm squared).
+    return (torch::sqrt(d.pow(2).sum(2) + 1e-8) * moves).sum();
+}
+
 }  // namespace
 
 torch::Tensor trajectory_loss_sum(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
                                   const torch::Tensor& mean, const torch::Tensor& std) {
-    // Frame 0 contributes nothing, as in the inverse transform; padded frames neither.
-    auto moves = valid.to(torch::kFloat32).clone();
-    moves.select(1, 0).zero_();
-    const auto path_out = integrated_trajectory(out * std + mean, moves);
-    const auto path_real = integrated_trajectory(target * std + mean, moves);
-    const auto d = (path_out - path_real) / kMetricsUnitsPerMetre;
-    // The square root's gradient stays finite at 0 with the small offset (0.1 mm squared).
-    return (torch::sqrt(d.pow(2).sum(2) + 1e-8) * moves).sum();
+    const auto moves = moving_frames(valid);
+    return path_distance_sum(integrated_trajectory(out * std + mean, moves),
+                             integrated_trajectory(target * std + mean, moves), moves);
+}
+
+torch::Tensor trajectory_energy_sum(const torch::Tensor& sample_a, const torch::Tensor& sample_b,
+                                    const torch::Tensor& target, const torch::Tensor& valid, const torch::Tensor& mean,
+                                    const torch::Tensor& std) {
+    const auto moves = moving_frames(valid);
+    const auto a = integrated_trajectory(sample_a * std + mean, moves);
+    const auto b = integrated_trajectory(sample_b * std + mean, moves);
+    const auto real = integrated_trajectory(target * std + mean, moves);
+    return 0.5 * (path_distance_sum(a, real, moves) + path_distance_sum(b, real, moves)) -
+           0.5 * path_distance_sum(a, b, moves);
 }
 
 namespace {
@@ -231,23 +251,37 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
         const auto& std = constants.feature_std;
         const bool trained = o.trajectory_weight > 0;
         const bool on_samples = trained && !o.trajectory_of_means;
+        const bool text_on_samples = on_samples && !o.trajectory_energy;
         const auto& f = batch.features;
         const auto path_loss = [&](const torch::Tensor& out) {
             return trajectory_loss_sum(out, f, batch.valid, mean, std);
         };
-        const auto text = path_loss(on_samples ? out_t : out_t.detach());
+        const auto text = path_loss(text_on_samples ? out_t : out_t.detach());
         const auto motion = path_loss(on_samples ? out_m : out_m.detach());
         // The logged term is always the samples' (comparable between runs); the trained one may be
-        // the means'.
+        // the means' or the text samples' energy score.
         l.trajectory = (text + motion) / (2 * frame_pairs);
         if (trained) {
             const auto trained_term = [&](const torch::Tensor& samples_term, const torch::Tensor& mu) {
                 return on_samples ? samples_term : path_loss(decode_batch(model, batch, mu));
             };
+            const auto text_term = [&] {
+                // Validation shards draw one text noise (their losses compare with runs without
+                // --text-samples): there the term is the one without the energy score.
+                if (!o.trajectory_energy || !shard.more_noise_text.defined()) return trained_term(text, dt.mu);
+                // Two plain draws from the text distribution: the first two noises, whichever
+                // of them best_text_noise chose.
+                const auto sigma = torch::exp(dt.logvar / 2);
+                const auto draw = [&](const torch::Tensor& noise) {
+                    return decode_batch(model, batch, dt.mu + sigma * noise);
+                };
+                return trajectory_energy_sum(draw(shard.noise_text), draw(shard.more_noise_text.select(1, 0)), f,
+                                             batch.valid, mean, std);
+            };
             const auto motion_term = trained_term(motion, dm.mu);
             l.total = l.total + o.trajectory_weight * (o.trajectory_motion_only
                                                            ? motion_term / frame_pairs
-                                                           : (trained_term(text, dt.mu) + motion_term) / (2 * frame_pairs));
+                                                           : (text_term() + motion_term) / (2 * frame_pairs));
         }
     } else {
         l.trajectory = torch::zeros({});

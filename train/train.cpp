@@ -352,7 +352,8 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
         if (o.trajectory_weight > 0)
             s << "; root path loss weighted x" << o.trajectory_weight
               << (o.trajectory_motion_only ? " (motion path only)" : "")
-              << (o.trajectory_of_means ? " on the latent means' decodes" : "");
+              << (o.trajectory_of_means ? " on the latent means' decodes" : "")
+              << (o.trajectory_energy ? ", the text path's as the energy score of two samples" : "");
         log(s.str());
     }
 

@@ -111,6 +111,12 @@ struct TrainOptions {
     // diversity falls about as much, at a slightly lower root APE; the default model widens its
     // text distributions again (sampling.text_sigma_scale).
     bool trajectory_of_means = false;
+    // With trajectory_weight: the text path's term is the energy score of two independent text
+    // samples (training::trajectory_energy_sum) instead of one sample's or the mean's distance, so
+    // that the samples of a sentence spread across the floor as far as its real clips do and no
+    // further; the motion path's term stays as set above. Needs text_samples >= 2 (its two samples
+    // are the first two noises). Not with trajectory_motion_only.
+    bool trajectory_energy = false;
     // Not in the paper: the reconstruction loss of the wrists' and ankles' local coordinates (12 of
     // the 64 feature dims, both paths) counts this many times (1 = the paper's plain mean). A hand
     // that should wave but stays still costs a few dims of one arm, so the plain mean lets a

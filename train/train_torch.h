@@ -189,6 +189,16 @@ torch::Tensor query_positions(net::TemosNetImpl& model, const Batch& b, const to
 torch::Tensor trajectory_loss_sum(const torch::Tensor& out, const torch::Tensor& target, const torch::Tensor& valid,
                                   const torch::Tensor& mean, const torch::Tensor& std);
 
+// The energy score of two independent samples' root paths against the real one, summed over the
+// same frames: (|a - real| + |b - real|) / 2 - |a - b| / 2 per frame, each distance as in
+// trajectory_loss_sum, never negative (triangle inequality). Its expectation is lowest when the
+// samples are drawn from the distribution that the real paths come from (a proper scoring rule),
+// so, unlike trajectory_loss_sum of a sample, it does not reward samples that all take one path:
+// it pulls a sample that strays from the real paths back and pushes two samples on one path apart.
+torch::Tensor trajectory_energy_sum(const torch::Tensor& sample_a, const torch::Tensor& sample_b,
+                                    const torch::Tensor& target, const torch::Tensor& valid, const torch::Tensor& mean,
+                                    const torch::Tensor& std);
+
 struct Losses {
     torch::Tensor total, rec_text, rec_motion, kl, latent, velocity, tempo, trajectory;
     // What validation_limb_speeds reuses: the text path's decoded features and the motion

@@ -103,6 +103,12 @@ void check_options(const TrainOptions& o) {
         throw InputError("--trajectory-motion-only: needs --trajectory-weight");
     if (o.trajectory_of_means && o.trajectory_weight == 0)
         throw InputError("--trajectory-of-means: needs --trajectory-weight");
+    if (o.trajectory_energy && o.trajectory_weight == 0)
+        throw InputError("--trajectory-energy: needs --trajectory-weight");
+    if (o.trajectory_energy && o.text_samples < 2)
+        throw InputError("--trajectory-energy: needs --text-samples 2 or more (its two samples are the first two)");
+    if (o.trajectory_energy && o.trajectory_motion_only)
+        throw InputError("--trajectory-energy: not with --trajectory-motion-only (it is the text path's term)");
     if (!(o.limb_weight > 0 && std::isfinite(o.limb_weight))) throw InputError("--limb-weight: expected > 0");
     if (o.text_samples < 1 || o.text_samples > 64) throw InputError("--text-samples: expected 1..64");
     if (!(o.mirror_probability >= 0 && o.mirror_probability <= 1)) throw InputError("--mirror: expected 0..1");
@@ -204,6 +210,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--velocity-weight", o.velocity_weight}, {"--trajectory-weight", o.trajectory_weight},
             {"--trajectory-motion-only", o.trajectory_motion_only},
             {"--trajectory-of-means", o.trajectory_of_means},
+            {"--trajectory-energy", o.trajectory_energy},
             {"--limb-weight", o.limb_weight},
             {"--text-samples", o.text_samples},
             {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},

@@ -198,6 +198,60 @@ TEST(Losses, TrajectoryWeightAddsTheRootPathLossOfBothPathsOfTheMotionPathOrOfTh
     EXPECT_EQ(compute_losses(*model, shard, o, {}).trajectory.item<double>(), 0.0);
 }
 
+TEST(Losses, TrajectoryEnergyIsTheEnergyScoreOfTwoTextSamples) {
+    torch::manual_seed(5);
+    net::TemosNet model(tiny_glove_arch());
+    model->eval();
+    std::mt19937_64 rng(3);
+    std::normal_distribution<float> normal;
+    std::vector<Features> clips;
+    for (int frames : {12, 8}) {
+        clips.push_back(make_features(frames));
+        for (float& v : clips.back().values) v = normal(rng);
+    }
+    const std::vector<Sample> samples = {Sample{&clips[0], {1}, 0, 12}, Sample{&clips[1], {2, 3}, 0, 8}};
+    FeatureStats stats;
+    stats.std.fill(1.0f);
+    const Shard shard = make_shard(samples, 0, 1, stats, torch::randn({4, kGloveDim}), 16, 5, 2);
+    ASSERT_TRUE(shard.more_noise_text.defined());
+    LossConstants constants;
+    constants.feature_mean = torch::zeros({kNumFeatures});
+    constants.feature_std = torch::full({kNumFeatures}, 50.0f);
+    const auto& b = shard.batch;
+    const auto& mean = constants.feature_mean;
+    const auto& scale = constants.feature_std;
+    const auto distance = [&](const torch::Tensor& x, const torch::Tensor& y) {
+        return trajectory_loss_sum(x, y, b.valid, mean, scale).item<double>();
+    };
+    // The text path's two plain draws, decoded as compute_losses does (no tempo, no dropout).
+    const auto dt = model->textencoder->head(b.words, b.words_valid);
+    const auto sigma = torch::exp(dt.logvar / 2);
+    const auto a = model->motiondecoder->forward(dt.mu + sigma * shard.noise_text, b.valid);
+    const auto c = model->motiondecoder->forward(dt.mu + sigma * shard.more_noise_text.select(1, 0), b.valid);
+    const double energy = trajectory_energy_sum(a, c, b.features, b.valid, mean, scale).item<double>();
+    EXPECT_NEAR(energy, 0.5 * (distance(a, b.features) + distance(c, b.features)) - 0.5 * distance(a, c), 1e-4);
+    EXPECT_GT(energy, 0.0);
+    ASSERT_GT(distance(a, c), 1e-2);  // the two draws take different paths
+    // One sample twice: the score is that sample's distance (less half of |a - a|, which is the
+    // square root's 0.1 mm offset in each of the 11 + 7 frames).
+    const double frame_pairs = 11 + 7;
+    EXPECT_NEAR(trajectory_energy_sum(a, a, b.features, b.valid, mean, scale).item<double>(),
+                distance(a, b.features) - 0.5 * 1e-4 * frame_pairs, 1e-5);
+
+    // In compute_losses: the text path's term is the score, the motion path's the samples'; the
+    // logged term stays the samples'.
+    const Losses plain = compute_losses(*model, shard, TrainOptions{}, constants);
+    TrainOptions o;
+    o.trajectory_weight = 2.0;
+    o.trajectory_energy = true;
+    const Losses scored = compute_losses(*model, shard, o, constants);
+    const double text_logged = distance(plain.decoded_text, b.features);
+    const double motion = 2 * frame_pairs * plain.trajectory.item<double>() - text_logged;
+    EXPECT_NEAR(scored.total.item<double>() - plain.total.item<double>(),
+                2.0 * (energy + motion) / (2 * frame_pairs), 1e-4);
+    EXPECT_NEAR(scored.trajectory.item<double>(), plain.trajectory.item<double>(), 1e-6);
+}
+
 TEST(Losses, TempoIsTaughtTheClipsCycleLength) {
     TemosArch arch = tiny_glove_arch();
     arch.decoder_query_film = arch.decoder_query_tempo = true;

@@ -93,9 +93,16 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     // --decoder-film and --phase-align, the warp needs the tempo, and a tempo bundle cannot be
     // continued without it.
     const std::string tempo = dir + "/tempo";
-    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + film + " --out " + tempo, &log), 0)
+    // (Trained here with the text path's root path as the energy score of two samples.)
+    ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --text-samples 2 --trajectory-weight 0.1 "
+                                           "--trajectory-energy --init " + film + " --out " + tempo,
+                                &log),
+              0)
         << log;
     EXPECT_NE(log.find("decoder queries modulated by the latent at a tempo it sets"), std::string::npos) << log;
+    EXPECT_NE(log.find("root path loss weighted x0.1, the text path's as the energy score of two samples"),
+              std::string::npos)
+        << log;
     EXPECT_EQ(log.find("phase alignment: 0 of"), std::string::npos) << log;  // there are cycles to teach
     EXPECT_EQ(log.find("phase warp: "), std::string::npos) << log;
     // The warp on a wider tempo (from scratch: a bundle's tempo keeps its range).
@@ -125,6 +132,14 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     EXPECT_NE(log.find("--trajectory-motion-only: needs --trajectory-weight"), std::string::npos) << log;
     EXPECT_EQ(test::run_command(film_cmd + " --trajectory-of-means --out " + dir + "/nomeans", &log), 2) << log;
     EXPECT_NE(log.find("--trajectory-of-means: needs --trajectory-weight"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --trajectory-energy --text-samples 2 --out " + dir + "/noenergy", &log), 2)
+        << log;
+    EXPECT_NE(log.find("--trajectory-energy: needs --trajectory-weight"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --trajectory-weight 0.1 --trajectory-energy --out " + dir + "/onesample",
+                                &log),
+              2)
+        << log;
+    EXPECT_NE(log.find("--trajectory-energy: needs --text-samples 2 or more"), std::string::npos) << log;
     EXPECT_EQ(
         test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + warp + " --out " + dir + "/rerange", &log),
         2)

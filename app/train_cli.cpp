@@ -97,7 +97,8 @@ const char* kTrainUsage =
 const char* kEvalUsage =
     "usage: temos-viz eval [--model BUNDLE] --data DIR [--split test] [--samples 10] [options]\n"
     "  The paper's APE/AVE table, diversity, foot skating and action-recognition accuracy of generated\n"
-    "  motions against real ones and two baselines (static mean pose, random same-label training motion).\n"
+    "  motions against real ones and three baselines (static mean pose, a random training motion of the\n"
+    "  same label, and of the same label and style: as a model whose samples spread like real clips).\n"
     "  --model BUNDLE      default: the shipped default model\n"
     "  --data DIR          as for train (the same split rule)\n"
     "  --split S           train, val or test (default test)\n"

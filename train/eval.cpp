@@ -41,6 +41,17 @@ Motion fit_length(const Motion& m, int frames) {
     return out;
 }
 
+// n train clips drawn at random (with replacement) from `pool`, each fitted to `frames`.
+std::vector<Motion> random_train_motions(const MotionDataset& ds, const std::vector<int>& pool, int n, int frames,
+                                         std::mt19937_64& rng) {
+    std::vector<Motion> out;
+    for (int s = 0; s < n; ++s) {
+        const DatasetClip& r = ds.clips[pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(rng)]];
+        out.push_back(fit_length(features_to_motion(r.features), frames));
+    }
+    return out;
+}
+
 std::vector<const Motion*> pointers_of(const std::vector<Motion>& motions) {
     std::vector<const Motion*> out;
     for (const auto& m : motions) out.push_back(&m);
@@ -354,7 +365,11 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     if (o.limit > 0 && static_cast<int>(clips.size()) > o.limit) clips.resize(o.limit);
     if (clips.empty()) throw InputError("--split: no clips in the " + std::string(split_name(o.split)) + " split");
     std::map<std::string, std::vector<int>> train_by_content;
-    for (int i : ds.split_indices(Split::kTrain)) train_by_content[ds.clips[i].content].push_back(i);
+    std::map<std::pair<std::string, std::string>, std::vector<int>> train_by_content_style;
+    for (int i : ds.split_indices(Split::kTrain)) {
+        train_by_content[ds.clips[i].content].push_back(i);
+        train_by_content_style[{ds.clips[i].content, ds.clips[i].style}].push_back(i);
+    }
 
     // Static mean pose: the train mean features with zero velocity and heading change, repeated.
     const auto static_pose = [&](int frames) {
@@ -369,6 +384,11 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     std::vector<Motion> gt, gen1, held, stat, retr, motion_path, latent_mean;
     std::vector<std::vector<Motion>> samples, held_samples;
     std::vector<std::vector<Motion>> retr_n;  // N random same-label train motions, for reference diversity
+    // The same of the clip's style too: every test sentence names its style, so these are drawn as
+    // a model whose samples spread like the real clips of the sentence would draw them.
+    std::vector<Motion> retr_style;
+    std::vector<std::vector<Motion>> retr_style_n;
+    int unstyled = 0;  // clips whose style has no train clip of their content: drawn same-label
     std::vector<std::string> contents;
     long long frames = 0;
     size_t unknown_words = 0;
@@ -397,13 +417,15 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         stat.push_back(static_pose(T));
         motion_path.push_back(model->decode({model->encode_motion(gt.back()).mu}, T)[0]);
         const auto& pool = train_by_content.at(c.content);
-        std::vector<Motion> rn;
-        for (int s = 0; s < N; ++s) {
-            const DatasetClip& r = ds.clips[pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(rng)]];
-            rn.push_back(fit_length(features_to_motion(r.features), T));
-        }
+        std::vector<Motion> rn = random_train_motions(ds, pool, N, T, rng);
         retr.push_back(rn[0]);
         retr_n.push_back(std::move(rn));
+        const auto styled = train_by_content_style.find({c.content, c.style});
+        unstyled += styled == train_by_content_style.end();
+        std::vector<Motion> rs =
+            random_train_motions(ds, styled != train_by_content_style.end() ? styled->second : pool, N, T, rng);
+        retr_style.push_back(rs[0]);
+        retr_style_n.push_back(std::move(rs));
         if ((k + 1) % 50 == 0 || k + 1 == clips.size())
             log("eval: generated for " + std::to_string(k + 1) + "/" + std::to_string(clips.size()) + " clips");
     }
@@ -513,13 +535,14 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
 
     const std::vector<const Motion*> gt_ptr = pointers_of(gt);
     std::vector<std::vector<const Motion*>> sample_ptr, held_ptr;
-    std::vector<double> div, div_real;
+    std::vector<double> div, div_real, div_real_style;
     for (size_t i = 0; i < gt.size(); ++i) {
         sample_ptr.push_back(pointers_of(samples[i]));
         held_ptr.push_back(pointers_of(held_samples[i]));
         if (N >= 2) {
             div.push_back(sample_diversity(sample_ptr.back()));
             div_real.push_back(sample_diversity(pointers_of(retr_n[i])));
+            div_real_style.push_back(sample_diversity(pointers_of(retr_style_n[i])));
         }
     }
     const MultiSampleMetrics multi = compute_multi_sample_metrics(gt_ptr, sample_ptr);
@@ -553,9 +576,12 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         add_row("TEMOS, held-out phrasings, average of " + n, multi_held.average, skating_all(held_samples), held_acc, -1);
     add_row("TEMOS motion path: real encoded, mean decoded", compute_metrics(pairs_of(motion_path)),
             skating(motion_path), accuracy(motion_path), -1);
+    const size_t static_row = r.rows.size();
     add_row("baseline: static mean pose", compute_metrics(pairs_of(stat)), skating(stat), accuracy(stat), 0.0);
     add_row("baseline: random same-label train motion", compute_metrics(pairs_of(retr)), skating(retr), accuracy(retr),
             N >= 2 ? mean_of(div_real) : -1);
+    add_row("baseline: random same-label+style train motion", compute_metrics(pairs_of(retr_style)),
+            skating(retr_style), accuracy(retr_style), N >= 2 ? mean_of(div_real_style) : -1);
 
     const auto singles = [](const std::vector<Motion>& m) {
         std::vector<std::vector<const Motion*>> out;
@@ -579,7 +605,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
            << (o.fact != 1.0 ? ", sigma scaled by " + fmt(o.fact, 2) : "") << "\nmodel: " << model->summary();
     std::ostringstream checks;
     const EvalRow& g = r.rows[1];
-    const EvalRow& st = r.rows[r.rows.size() - 2];
+    const EvalRow& st = r.rows[static_row];
     char line[1024];
     std::snprintf(line, sizeof line,
                   "checks: APE root %.3f vs static mean %.3f (%s); APE mean local %.3f vs %.3f (%s); action accuracy "
@@ -593,10 +619,11 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     checks << line;
     std::snprintf(line, sizeof line,
                   "notes: metres (MMM units / 1000), compared at 12.5 fps over the ground-truth length; diversity = mean "
-                  "pairwise distance of the %d samples of a text (baseline row: %d random same-label motions); action "
+                  "pairwise distance of the %d samples of a text (baseline rows: %d random same-label motions, of the "
+                  "test clip's style too, %d clips without a train clip of their style drawn same-label); action "
                   "accuracy = mean of %d 1-D conv recognisers (seeds %d..%d) trained on real train motions (%.0f s), "
                   "their range: test sentences %.3f..%.3f, held-out %.3f..%.3f; %.0f s in total\n",
-                  N, N, o.recognisers, static_cast<int>(kFirstRecogniserSeed),
+                  N, N, unstyled, o.recognisers, static_cast<int>(kFirstRecogniserSeed),
                   static_cast<int>(kFirstRecogniserSeed) + o.recognisers - 1, recogniser_seconds, gen_spread.first,
                   gen_spread.second, held_spread.first, held_spread.second,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

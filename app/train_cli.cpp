@@ -68,6 +68,8 @@ const char* kTrainUsage =
     "                      samples (diversity falls as much; see the model card)\n"
     "  --trajectory-energy the text path's root path loss as the energy score of two samples\n"
     "                      (near the real path, apart from each other; needs --text-samples 2+)\n"
+    "  --trajectory-repulsion R  with --trajectory-energy: weight of its push between the two\n"
+    "                      samples, 0..1 (default 1, the energy score; 0: their distances alone)\n"
     "  --limb-weight W     the wrists' and ankles' coordinates count W times in the reconstruction\n"
     "                      loss (default 1, as the paper)\n"
     "  --text-samples K    train the text path on the best of K latent samples per clip (default 1,\n"
@@ -396,6 +398,8 @@ int run_train(const std::vector<std::string>& args) {
             o.trajectory_of_means = true;
         } else if (a == "--trajectory-energy") {
             o.trajectory_energy = true;
+        } else if (a == "--trajectory-repulsion") {
+            o.trajectory_repulsion = r.real(a, 0.0, 1.0);
         } else if (a == "--limb-weight") {
             o.limb_weight = r.real(a, 0.001, 1000.0);
         } else if (a == "--text-samples") {

@@ -79,13 +79,13 @@ torch::Tensor trajectory_loss_sum(const torch::Tensor& out, const torch::Tensor&
 
 torch::Tensor trajectory_energy_sum(const torch::Tensor& sample_a, const torch::Tensor& sample_b,
                                     const torch::Tensor& target, const torch::Tensor& valid, const torch::Tensor& mean,
-                                    const torch::Tensor& std) {
+                                    const torch::Tensor& std, double repulsion) {
     const auto moves = moving_frames(valid);
     const auto a = integrated_trajectory(sample_a * std + mean, moves);
     const auto b = integrated_trajectory(sample_b * std + mean, moves);
     const auto real = integrated_trajectory(target * std + mean, moves);
     return 0.5 * (path_distance_sum(a, real, moves) + path_distance_sum(b, real, moves)) -
-           0.5 * path_distance_sum(a, b, moves);
+           0.5 * repulsion * path_distance_sum(a, b, moves);
 }
 
 namespace {
@@ -276,7 +276,7 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
                     return decode_batch(model, batch, dt.mu + sigma * noise);
                 };
                 return trajectory_energy_sum(draw(shard.noise_text), draw(shard.more_noise_text.select(1, 0)), f,
-                                             batch.valid, mean, std);
+                                             batch.valid, mean, std, o.trajectory_repulsion);
             };
             const auto motion_term = trained_term(motion, dm.mu);
             l.total = l.total + o.trajectory_weight * (o.trajectory_motion_only
@@ -309,7 +309,7 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
 LimbSpeedSums validation_limb_speeds(net::TemosNetImpl& model, const Shard& shard, const Losses& losses,
                                      const std::vector<Sample>& samples, const FeatureStats& stats) {
     const Batch& b = shard.batch;
-    const auto out_m = model.motiondecoder->forward(losses.motion_mu, b.valid);
+    const auto out_m = decode_batch(model, b, losses.motion_mu);
     const auto& out_t = losses.decoded_text;
     LimbSpeedSums sums;
     for (size_t k = 0; k < shard.rows.size(); ++k) {

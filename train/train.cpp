@@ -354,6 +354,7 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
               << (o.trajectory_motion_only ? " (motion path only)" : "")
               << (o.trajectory_of_means ? " on the latent means' decodes" : "")
               << (o.trajectory_energy ? ", the text path's as the energy score of two samples" : "");
+        if (o.trajectory_repulsion != 1.0) s << " (their push apart weighted x" << o.trajectory_repulsion << ")";
         log(s.str());
     }
 

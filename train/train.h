@@ -117,6 +117,9 @@ struct TrainOptions {
     // further; the motion path's term stays as set above. Needs text_samples >= 2 (its two samples
     // are the first two noises). Not with trajectory_motion_only.
     bool trajectory_energy = false;
+    // With trajectory_energy: the weight of the score's push between the two samples (1 = the
+    // energy score; 0 = each sample's distance to the real path alone).
+    double trajectory_repulsion = 1.0;
     // Not in the paper: the reconstruction loss of the wrists' and ankles' local coordinates (12 of
     // the 64 feature dims, both paths) counts this many times (1 = the paper's plain mean). A hand
     // that should wave but stays still costs a few dims of one arm, so the plain mean lets a

@@ -195,9 +195,12 @@ torch::Tensor trajectory_loss_sum(const torch::Tensor& out, const torch::Tensor&
 // samples are drawn from the distribution that the real paths come from (a proper scoring rule),
 // so, unlike trajectory_loss_sum of a sample, it does not reward samples that all take one path:
 // it pulls a sample that strays from the real paths back and pushes two samples on one path apart.
+// `repulsion` < 1 weakens the push (0: the two samples' distances alone), which the score itself
+// does not need but a text path trained on the best of K samples, which spreads its other samples
+// freely, may.
 torch::Tensor trajectory_energy_sum(const torch::Tensor& sample_a, const torch::Tensor& sample_b,
                                     const torch::Tensor& target, const torch::Tensor& valid, const torch::Tensor& mean,
-                                    const torch::Tensor& std);
+                                    const torch::Tensor& std, double repulsion = 1.0);
 
 struct Losses {
     torch::Tensor total, rec_text, rec_motion, kl, latent, velocity, tempo, trajectory;

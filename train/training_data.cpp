@@ -109,6 +109,10 @@ void check_options(const TrainOptions& o) {
         throw InputError("--trajectory-energy: needs --text-samples 2 or more (its two samples are the first two)");
     if (o.trajectory_energy && o.trajectory_motion_only)
         throw InputError("--trajectory-energy: not with --trajectory-motion-only (it is the text path's term)");
+    if (!(o.trajectory_repulsion >= 0 && o.trajectory_repulsion <= 1))
+        throw InputError("--trajectory-repulsion: expected 0..1");
+    if (o.trajectory_repulsion != 1.0 && !o.trajectory_energy)
+        throw InputError("--trajectory-repulsion: needs --trajectory-energy");
     if (!(o.limb_weight > 0 && std::isfinite(o.limb_weight))) throw InputError("--limb-weight: expected > 0");
     if (o.text_samples < 1 || o.text_samples > 64) throw InputError("--text-samples: expected 1..64");
     if (!(o.mirror_probability >= 0 && o.mirror_probability <= 1)) throw InputError("--mirror: expected 0..1");
@@ -211,6 +215,7 @@ nlohmann::json agreement_fields(const TrainOptions& o, const TrainingData& d) {
             {"--trajectory-motion-only", o.trajectory_motion_only},
             {"--trajectory-of-means", o.trajectory_of_means},
             {"--trajectory-energy", o.trajectory_energy},
+            {"--trajectory-repulsion", o.trajectory_repulsion},
             {"--limb-weight", o.limb_weight},
             {"--text-samples", o.text_samples},
             {"--mirror", o.mirror_probability}, {"--crop", o.crop_frames},

@@ -232,6 +232,9 @@ TEST(Losses, TrajectoryEnergyIsTheEnergyScoreOfTwoTextSamples) {
     EXPECT_NEAR(energy, 0.5 * (distance(a, b.features) + distance(c, b.features)) - 0.5 * distance(a, c), 1e-4);
     EXPECT_GT(energy, 0.0);
     ASSERT_GT(distance(a, c), 1e-2);  // the two draws take different paths
+    // A weaker push between them (--trajectory-repulsion).
+    EXPECT_NEAR(trajectory_energy_sum(a, c, b.features, b.valid, mean, scale, 0.25).item<double>(),
+                0.5 * (distance(a, b.features) + distance(c, b.features)) - 0.125 * distance(a, c), 1e-4);
     // One sample twice: the score is that sample's distance (less half of |a - a|, which is the
     // square root's 0.1 mm offset in each of the 11 + 7 frames).
     const double frame_pairs = 11 + 7;

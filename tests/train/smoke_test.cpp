@@ -95,12 +95,13 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     const std::string tempo = dir + "/tempo";
     // (Trained here with the text path's root path as the energy score of two samples.)
     ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --text-samples 2 --trajectory-weight 0.1 "
-                                           "--trajectory-energy --init " + film + " --out " + tempo,
+                                           "--trajectory-energy --trajectory-repulsion 0.5 --init " + film + " --out " + tempo,
                                 &log),
               0)
         << log;
     EXPECT_NE(log.find("decoder queries modulated by the latent at a tempo it sets"), std::string::npos) << log;
-    EXPECT_NE(log.find("root path loss weighted x0.1, the text path's as the energy score of two samples"),
+    EXPECT_NE(log.find("root path loss weighted x0.1, the text path's as the energy score of two samples (their push "
+                       "apart weighted x0.5)"),
               std::string::npos)
         << log;
     EXPECT_EQ(log.find("phase alignment: 0 of"), std::string::npos) << log;  // there are cycles to teach
@@ -140,6 +141,9 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
               2)
         << log;
     EXPECT_NE(log.find("--trajectory-energy: needs --text-samples 2 or more"), std::string::npos) << log;
+    EXPECT_EQ(test::run_command(film_cmd + " --trajectory-repulsion 0.5 --out " + dir + "/norepulsion", &log), 2)
+        << log;
+    EXPECT_NE(log.find("--trajectory-repulsion: needs --trajectory-energy"), std::string::npos) << log;
     EXPECT_EQ(
         test::run_command(film_cmd + " --decoder-tempo --phase-align --init " + warp + " --out " + dir + "/rerange", &log),
         2)

@@ -617,6 +617,22 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
                   held_acc / std::max(r.real_accuracy, 1e-9), gen_acc >= 0.8 * r.real_accuracy ? "yes" : "NO",
                   held_acc >= 0.8 * r.real_accuracy ? "yes" : "NO");
     checks << line;
+    if (N >= 2) {
+        // Sample k of every text comes from one and the same noise (seeded as the release seeds
+        // it), so the one-sample row is one draw for the whole split, not an average over texts.
+        std::vector<double> by_index;
+        for (int k = 0; k < N; ++k) {
+            std::vector<std::pair<const Motion*, const Motion*>> p;
+            for (size_t i = 0; i < gt.size(); ++i) p.emplace_back(&gt[i], &samples[i][k]);
+            by_index.push_back(compute_metrics(p).ape.root);
+        }
+        std::snprintf(line, sizeof line,
+                      "one sample by sample index (index k of every text draws the same noise): root APE %.3f for "
+                      "index 0 (the 1-sample row), %.3f..%.3f over the %d indices\n",
+                      by_index[0], *std::min_element(by_index.begin(), by_index.end()),
+                      *std::max_element(by_index.begin(), by_index.end()), N);
+        checks << line;
+    }
     std::snprintf(line, sizeof line,
                   "notes: metres (MMM units / 1000), compared at 12.5 fps over the ground-truth length; diversity = mean "
                   "pairwise distance of the %d samples of a text (baseline rows: %d random same-label motions, of the "

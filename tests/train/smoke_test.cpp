@@ -165,6 +165,7 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     ASSERT_EQ(test::run_command(eval_cmd + " --fact 0", &log), 0) << log;
     EXPECT_NE(log.find("baseline: static mean pose"), std::string::npos) << log;
     EXPECT_NE(log.find("baseline: random same-label+style train motion"), std::string::npos) << log;
+    EXPECT_NE(log.find("one sample by sample index"), std::string::npos) << log;
     EXPECT_NE(log.find("seed 0, sigma scaled by 0.00"), std::string::npos) << log;
     const size_t row = log.find("TEMOS, test sentences, 1 sample");
     ASSERT_NE(row, std::string::npos) << log;

@@ -36,9 +36,9 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     auto model = Temos::load(dir);
     EXPECT_EQ(model->config().text_encoder.kind, TextEncoderKind::kGlove);
     EXPECT_NE(model->config().provenance.find("Bandai Namco"), std::string::npos);
-    // Its samples are drawn 1.3 times wider than the network's sigma (chosen on the validation
+    // Its samples are drawn 1.5 times wider than the network's sigma (chosen on the validation
     // split); without it they would spread less than the model card says.
-    EXPECT_EQ(model->config().sampling.text_sigma_scale, 1.3);
+    EXPECT_EQ(model->config().sampling.text_sigma_scale, 1.5);
 
     const TextTokens t = model->tokenize("A person zorblaxes forward");
     EXPECT_EQ(t.unknown_words, std::vector<std::string>{"zorblaxes"});
@@ -49,7 +49,7 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     const double wave = mean_travel(*model, "a person waves the left hand");
     const double raise = mean_travel(*model, "someone raises both hands");
     // Real Bandai Namco walks cover about 670 units/s (3,300 in these 4.96 s), runs about 2,100 (3.1x).
-    // The model walks at about the real speed (3,399) but runs cover only 4,318, 1.27x its walk:
+    // The model walks at about the real speed (3,469) but runs cover only 4,237, 1.22x its walk:
     // runs must at least cover more ground (the model card lists the root-speed shortfall of runs).
     EXPECT_GT(walk, 2500.0);
     EXPECT_GT(run, 1.2 * walk);

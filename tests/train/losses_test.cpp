@@ -147,24 +147,38 @@ TEST(Losses, BestOfKTextSamplesTakesEachClipsBestNoise) {
     EXPECT_LT(best.rec_text.item<double>(), 0.99 * (errors[0].sum().item<double>() / (4.0 * 20 * kNumFeatures)));
 }
 
+// Two clips of random features (texts of one and two words) in one shard with `text_samples`
+// noises per clip, and the constants of a root path of 50 units per frame (a metre in 20 frames).
+struct RandomPathBatch {
+    std::vector<Features> clips;
+    Shard shard;
+    LossConstants constants;
+};
+
+RandomPathBatch random_path_batch(uint64_t seed, int frames_a, int frames_b, int text_samples = 1) {
+    RandomPathBatch r;
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<float> normal;
+    for (int frames : {frames_a, frames_b}) {
+        r.clips.push_back(make_features(frames));
+        for (float& v : r.clips.back().values) v = normal(rng);
+    }
+    const std::vector<Sample> samples = {Sample{&r.clips[0], {1}, 0, frames_a}, Sample{&r.clips[1], {2, 3}, 0, frames_b}};
+    FeatureStats stats;
+    stats.std.fill(1.0f);
+    r.shard = make_shard(samples, 0, 1, stats, torch::randn({4, kGloveDim}), 16, 5, text_samples);
+    r.constants.feature_mean = torch::zeros({kNumFeatures});
+    r.constants.feature_std = torch::full({kNumFeatures}, 50.0f);
+    return r;
+}
+
 TEST(Losses, TrajectoryWeightAddsTheRootPathLossOfBothPathsOfTheMotionPathOrOfTheMeans) {
     torch::manual_seed(4);
     net::TemosNet model(tiny_glove_arch());
     model->eval();
-    std::mt19937_64 rng(2);
-    std::normal_distribution<float> normal;
-    std::vector<Features> clips;
-    for (int frames : {14, 9}) {
-        clips.push_back(make_features(frames));
-        for (float& v : clips.back().values) v = normal(rng);
-    }
-    const std::vector<Sample> samples = {Sample{&clips[0], {1}, 0, 14}, Sample{&clips[1], {2, 3}, 0, 9}};
-    FeatureStats stats;
-    stats.std.fill(1.0f);
-    const Shard shard = make_shard(samples, 0, 1, stats, torch::randn({4, kGloveDim}), 16, 5);
-    LossConstants constants;
-    constants.feature_mean = torch::zeros({kNumFeatures});
-    constants.feature_std = torch::full({kNumFeatures}, 50.0f);  // 50 units per frame: a metre in 20 frames
+    const RandomPathBatch random = random_path_batch(2, 14, 9);
+    const Shard& shard = random.shard;
+    const LossConstants& constants = random.constants;
     const auto& b = shard.batch;
     const Losses plain = compute_losses(*model, shard, TrainOptions{}, constants);
     const double frames_after_the_first = 13 + 8;
@@ -202,21 +216,10 @@ TEST(Losses, TrajectoryEnergyIsTheEnergyScoreOfTwoTextSamples) {
     torch::manual_seed(5);
     net::TemosNet model(tiny_glove_arch());
     model->eval();
-    std::mt19937_64 rng(3);
-    std::normal_distribution<float> normal;
-    std::vector<Features> clips;
-    for (int frames : {12, 8}) {
-        clips.push_back(make_features(frames));
-        for (float& v : clips.back().values) v = normal(rng);
-    }
-    const std::vector<Sample> samples = {Sample{&clips[0], {1}, 0, 12}, Sample{&clips[1], {2, 3}, 0, 8}};
-    FeatureStats stats;
-    stats.std.fill(1.0f);
-    const Shard shard = make_shard(samples, 0, 1, stats, torch::randn({4, kGloveDim}), 16, 5, 2);
+    const RandomPathBatch random = random_path_batch(3, 12, 8, 2);
+    const Shard& shard = random.shard;
+    const LossConstants& constants = random.constants;
     ASSERT_TRUE(shard.more_noise_text.defined());
-    LossConstants constants;
-    constants.feature_mean = torch::zeros({kNumFeatures});
-    constants.feature_std = torch::full({kNumFeatures}, 50.0f);
     const auto& b = shard.batch;
     const auto& mean = constants.feature_mean;
     const auto& scale = constants.feature_std;

@@ -384,8 +384,8 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     std::vector<Motion> gt, gen1, held, stat, retr, motion_path, latent_mean;
     std::vector<std::vector<Motion>> samples, held_samples;
     std::vector<std::vector<Motion>> retr_n;  // N random same-label train motions, for reference diversity
-    // The same of the clip's style too: every test sentence names its style, so these are drawn as
-    // a model whose samples spread like the real clips of the sentence would draw them.
+    // Random train motions of the clip's label and style: every test sentence names its style, so
+    // these are drawn as a model whose samples spread like the real clips of the sentence would be.
     std::vector<Motion> retr_style;
     std::vector<std::vector<Motion>> retr_style_n;
     int unstyled = 0;  // clips whose style has no train clip of their content: drawn same-label
@@ -620,17 +620,18 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
     if (N >= 2) {
         // Sample k of every text comes from one and the same noise (seeded as the release seeds
         // it), so the one-sample row is one draw for the whole split, not an average over texts.
-        std::vector<double> by_index;
+        std::vector<double> root_ape_by_sample_index;
         for (int k = 0; k < N; ++k) {
             std::vector<std::pair<const Motion*, const Motion*>> p;
             for (size_t i = 0; i < gt.size(); ++i) p.emplace_back(&gt[i], &samples[i][k]);
-            by_index.push_back(compute_metrics(p).ape.root);
+            root_ape_by_sample_index.push_back(compute_metrics(p).ape.root);
         }
         std::snprintf(line, sizeof line,
                       "one sample by sample index (index k of every text draws the same noise): root APE %.3f for "
                       "index 0 (the 1-sample row), %.3f..%.3f over the %d indices\n",
-                      by_index[0], *std::min_element(by_index.begin(), by_index.end()),
-                      *std::max_element(by_index.begin(), by_index.end()), N);
+                      root_ape_by_sample_index[0],
+                      *std::min_element(root_ape_by_sample_index.begin(), root_ape_by_sample_index.end()),
+                      *std::max_element(root_ape_by_sample_index.begin(), root_ape_by_sample_index.end()), N);
         checks << line;
     }
     std::snprintf(line, sizeof line,

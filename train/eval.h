@@ -11,11 +11,17 @@
 //     12.5 fps by the importer, so comparing at 100 Hz would only interpolate both);
 //   - rows: one random sample per text (sample 0 of seed S), and average / best / worst over N
 //     samples (best and worst chosen per clip by root APE), for test sentences; one sample and the
-//     average of N for held-out phrasings; two baselines: the static mean pose (the train-split mean
-//     feature vector repeated, i.e. a body standing still at the origin) and a random TRAIN motion with the
-//     same content label (cut or held at its last frame to the ground-truth length);
+//     average of N for held-out phrasings; three baselines: the static mean pose (the train-split mean
+//     feature vector repeated, i.e. a body standing still at the origin), a random TRAIN motion with the
+//     same content label (cut or held at its last frame to the ground-truth length), and one with
+//     the same label and style (every test sentence names its style, so this is about what a model
+//     whose samples spread like the real clips of their sentence would score);
+//   - the one-sample root APE of each of the N sample indices: sample k of every text is drawn
+//     from the same noise (seeded as the release seeds it), so the one-sample row is one draw for
+//     the whole split, and their range says how much that row can move;
 //   - diversity: the mean pairwise distance between the N samples of a text (motion/metrics.h),
-//     averaged over texts; the same measure over N random same-label training motions for reference;
+//     averaged over texts; the same measure over N random same-label (and same-label, same-style)
+//     training motions for reference;
 //   - foot skating ratio (motion/foot_contact.h) of generated, real and baseline motions;
 //   - body motion (motion/body_stats.h), overall and per content: limb speed (wrists and ankles
 //     relative to the root) and its ratio generated / real over the same clips and durations, knee

@@ -112,6 +112,11 @@ private:
     bool was_training_;
 };
 
+// A latent sample mu + sigma * noise of a Gaussian given as mu and log variance.
+torch::Tensor latent_sample(const torch::Tensor& mu, const torch::Tensor& logvar, const torch::Tensor& noise) {
+    return mu + torch::exp(logvar / 2) * noise;
+}
+
 // The batch decoded from latents z [rows, latent] at its query positions.
 torch::Tensor decode_batch(net::TemosNetImpl& model, const Batch& b, const torch::Tensor& z) {
     return model.motiondecoder->forward(z, b.valid, query_positions(model, b, z));
@@ -125,11 +130,10 @@ torch::Tensor best_text_noise(net::TemosNetImpl& model, const Shard& shard, cons
                               const torch::Tensor& logvar, const torch::Tensor& dim_weights) {
     torch::NoGradGuard no_grad;
     const EvalModeScope eval_mode(*model.motiondecoder);
-    const auto sigma = torch::exp(logvar / 2);
     const auto& b = shard.batch;
     const auto error_of = [&](const torch::Tensor& noise) {  // [R]
-        const auto z = mu + sigma * noise;
-        return reconstruction_errors(decode_batch(model, b, z), b.features, dim_weights);
+        return reconstruction_errors(decode_batch(model, b, latent_sample(mu, logvar, noise)), b.features,
+                                     dim_weights);
     };
     auto best_noise = shard.noise_text;
     auto best_error = error_of(best_noise);
@@ -214,8 +218,8 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
     const auto noise_text = shard.more_noise_text.defined()
                                 ? best_text_noise(model, shard, dt.mu, dt.logvar, dim_weights)
                                 : shard.noise_text;
-    const auto zt = dt.mu + torch::exp(dt.logvar / 2) * noise_text;
-    const auto zm = dm.mu + torch::exp(dm.logvar / 2) * shard.noise_motion;
+    const auto zt = latent_sample(dt.mu, dt.logvar, noise_text);
+    const auto zm = latent_sample(dm.mu, dm.logvar, shard.noise_motion);
     const auto out_t = decode_batch(model, batch, zt);
     const auto out_m = decode_batch(model, batch, zm);
     // Each term is this shard's part of the global batch's mean: summed over the shard and divided
@@ -251,7 +255,10 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
         const auto& std = constants.feature_std;
         const bool trained = o.trajectory_weight > 0;
         const bool on_samples = trained && !o.trajectory_of_means;
-        const bool text_on_samples = on_samples && !o.trajectory_energy;
+        // Validation shards draw one text noise (their losses compare with runs without
+        // --text-samples): there the text term is the one without the energy score.
+        const bool energy = o.trajectory_energy && shard.more_noise_text.defined();
+        const bool text_on_samples = on_samples && !energy;
         const auto& f = batch.features;
         const auto path_loss = [&](const torch::Tensor& out) {
             return trajectory_loss_sum(out, f, batch.valid, mean, std);
@@ -266,14 +273,11 @@ Losses compute_losses(net::TemosNetImpl& model, const Shard& shard, const TrainO
                 return on_samples ? samples_term : path_loss(decode_batch(model, batch, mu));
             };
             const auto text_term = [&] {
-                // Validation shards draw one text noise (their losses compare with runs without
-                // --text-samples): there the term is the one without the energy score.
-                if (!o.trajectory_energy || !shard.more_noise_text.defined()) return trained_term(text, dt.mu);
+                if (!energy) return trained_term(text, dt.mu);
                 // Two plain draws from the text distribution: the first two noises, whichever
                 // of them best_text_noise chose.
-                const auto sigma = torch::exp(dt.logvar / 2);
                 const auto draw = [&](const torch::Tensor& noise) {
-                    return decode_batch(model, batch, dt.mu + sigma * noise);
+                    return decode_batch(model, batch, latent_sample(dt.mu, dt.logvar, noise));
                 };
                 return trajectory_energy_sum(draw(shard.noise_text), draw(shard.more_noise_text.select(1, 0)), f,
                                              batch.valid, mean, std, o.trajectory_repulsion);

@@ -349,12 +349,13 @@ TrainResult train_rank(const TrainOptions& opts, const Logger& log_fn) {
           << o.threads << " thread(s)" << (world > 1 ? " per rank" : "");
         if (o.limb_weight != 1.0) s << "; wrists' and ankles' reconstruction weighted x" << o.limb_weight;
         if (o.text_samples > 1) s << "; text path trained on the best of " << o.text_samples << " samples";
-        if (o.trajectory_weight > 0)
+        if (o.trajectory_weight > 0) {
             s << "; root path loss weighted x" << o.trajectory_weight
               << (o.trajectory_motion_only ? " (motion path only)" : "")
               << (o.trajectory_of_means ? " on the latent means' decodes" : "")
               << (o.trajectory_energy ? ", the text path's as the energy score of two samples" : "");
-        if (o.trajectory_repulsion != 1.0) s << " (their push apart weighted x" << o.trajectory_repulsion << ")";
+            if (o.trajectory_repulsion != 1.0) s << " (their push apart weighted x" << o.trajectory_repulsion << ")";
+        }
         log(s.str());
     }
 

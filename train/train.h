@@ -112,10 +112,12 @@ struct TrainOptions {
     // text distributions again (sampling.text_sigma_scale).
     bool trajectory_of_means = false;
     // With trajectory_weight: the text path's term is the energy score of two independent text
-    // samples (training::trajectory_energy_sum) instead of one sample's or the mean's distance, so
-    // that the samples of a sentence spread across the floor as far as its real clips do and no
-    // further; the motion path's term stays as set above. Needs text_samples >= 2 (its two samples
-    // are the first two noises). Not with trajectory_motion_only.
+    // samples (training::trajectory_energy_sum) instead of one sample's or the mean's distance,
+    // aiming at samples of a sentence that spread across the floor as its real clips do (what a
+    // proper score rewards); the motion path's term stays as set above. Needs text_samples >= 2 (its
+    // two samples are the first two noises). Not with trajectory_motion_only. Measured (model card,
+    // "The root path"): at full push the samples spread further in heading, not nearer the real
+    // paths; at half push (trajectory_repulsion 0.5) they narrow, and are widened after training.
     bool trajectory_energy = false;
     // With trajectory_energy: the weight of the score's push between the two samples (1 = the
     // energy score; 0 = each sample's distance to the real path alone).

@@ -191,13 +191,14 @@ torch::Tensor trajectory_loss_sum(const torch::Tensor& out, const torch::Tensor&
 
 // The energy score of two independent samples' root paths against the real one, summed over the
 // same frames: (|a - real| + |b - real|) / 2 - |a - b| / 2 per frame, each distance as in
-// trajectory_loss_sum, never negative (triangle inequality). Its expectation is lowest when the
-// samples are drawn from the distribution that the real paths come from (a proper scoring rule),
-// so, unlike trajectory_loss_sum of a sample, it does not reward samples that all take one path:
-// it pulls a sample that strays from the real paths back and pushes two samples on one path apart.
-// `repulsion` < 1 weakens the push (0: the two samples' distances alone), which the score itself
-// does not need but a text path trained on the best of K samples, which spreads its other samples
-// freely, may.
+// trajectory_loss_sum, never negative for repulsion <= 1 (triangle inequality). At repulsion 1
+// its expectation is, frame by frame, lowest when the samples' positions are drawn as the real
+// ones are (a proper scoring rule; for each frame's position, not for whole paths), so, unlike
+// trajectory_loss_sum of a sample, it does not reward samples that all take one path: it pulls a
+// sample that strays back and pushes two samples on one path apart. `repulsion` < 1 weakens the
+// push (0: the two samples' distances alone); the score is then no longer proper and rewards
+// narrower samples, which a text path trained on the best of K samples, whose other samples are
+// left free, may need.
 torch::Tensor trajectory_energy_sum(const torch::Tensor& sample_a, const torch::Tensor& sample_b,
                                     const torch::Tensor& target, const torch::Tensor& valid, const torch::Tensor& mean,
                                     const torch::Tensor& std, double repulsion = 1.0);

@@ -50,7 +50,8 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     const double raise = mean_travel(*model, "someone raises both hands");
     // Real Bandai Namco walks cover about 670 units/s (3,300 in these 4.96 s), runs about 2,100 (3.1x).
     // The model walks at about the real speed (3,469) but runs cover only 4,237, 1.22x its walk:
-    // runs must at least cover more ground (the model card lists the root-speed shortfall of runs).
+    // runs must at least cover more ground (the model card lists the root-speed shortfall of runs;
+    // the shipped model clears the 1.2x bound by 2 %, the one before it by 6 %).
     EXPECT_GT(walk, 2500.0);
     EXPECT_GT(run, 1.2 * walk);
     EXPECT_LT(wave, 600.0);

@@ -163,7 +163,8 @@ RandomPathBatch random_path_batch(uint64_t seed, int frames_a, int frames_b, int
         r.clips.push_back(make_features(frames));
         for (float& v : r.clips.back().values) v = normal(rng);
     }
-    const std::vector<Sample> samples = {Sample{&r.clips[0], {1}, 0, frames_a}, Sample{&r.clips[1], {2, 3}, 0, frames_b}};
+    const std::vector<Sample> samples = {Sample{&r.clips[0], {1}, 0, frames_a},
+                                         Sample{&r.clips[1], {2, 3}, 0, frames_b}};
     FeatureStats stats;
     stats.std.fill(1.0f);
     r.shard = make_shard(samples, 0, 1, stats, torch::randn({4, kGloveDim}), 16, 5, text_samples);
@@ -216,7 +217,7 @@ TEST(Losses, TrajectoryEnergyIsTheEnergyScoreOfTwoTextSamples) {
     torch::manual_seed(5);
     net::TemosNet model(tiny_glove_arch());
     model->eval();
-    const RandomPathBatch random = random_path_batch(3, 12, 8, 2);
+    const RandomPathBatch random = random_path_batch(3, 12, 8, 3);
     const Shard& shard = random.shard;
     const LossConstants& constants = random.constants;
     ASSERT_TRUE(shard.more_noise_text.defined());
@@ -231,10 +232,9 @@ TEST(Losses, TrajectoryEnergyIsTheEnergyScoreOfTwoTextSamples) {
     const auto sigma = torch::exp(dt.logvar / 2);
     const auto a = model->motiondecoder->forward(dt.mu + sigma * shard.noise_text, b.valid);
     const auto c = model->motiondecoder->forward(dt.mu + sigma * shard.more_noise_text.select(1, 0), b.valid);
+    ASSERT_GT(distance(a, c), 1e-2);  // the two draws take different paths
     const double energy = trajectory_energy_sum(a, c, b.features, b.valid, mean, scale).item<double>();
     EXPECT_NEAR(energy, 0.5 * (distance(a, b.features) + distance(c, b.features)) - 0.5 * distance(a, c), 1e-4);
-    EXPECT_GT(energy, 0.0);
-    ASSERT_GT(distance(a, c), 1e-2);  // the two draws take different paths
     // A weaker push between them (--trajectory-repulsion).
     EXPECT_NEAR(trajectory_energy_sum(a, c, b.features, b.valid, mean, scale, 0.25).item<double>(),
                 0.5 * (distance(a, b.features) + distance(c, b.features)) - 0.125 * distance(a, c), 1e-4);
@@ -256,6 +256,27 @@ TEST(Losses, TrajectoryEnergyIsTheEnergyScoreOfTwoTextSamples) {
     EXPECT_NEAR(scored.total.item<double>() - plain.total.item<double>(),
                 2.0 * (energy + motion) / (2 * frame_pairs), 1e-4);
     EXPECT_NEAR(scored.trajectory.item<double>(), plain.trajectory.item<double>(), 1e-6);
+    // The score trains the text encoder: the gradient of its difference from the plain losses
+    // (which share every other term) reaches the text encoder's weights.
+    const auto text_encoder_gradient = [&](const torch::Tensor& loss) {
+        model->zero_grad();
+        loss.backward();
+        double sum = 0;
+        for (const auto& p : model->textencoder->parameters())
+            if (p.grad().defined()) sum += p.grad().abs().sum().item<double>();
+        return sum;
+    };
+    const double plain_gradient = text_encoder_gradient(compute_losses(*model, shard, TrainOptions{}, constants).total);
+    EXPECT_GT(text_encoder_gradient(scored.total - plain.total), 1e-3 * plain_gradient);
+
+    // A shard of one text noise (as validation's) takes the samples' term without the score,
+    // with its gradient.
+    const RandomPathBatch single = random_path_batch(3, 12, 8);
+    const Losses single_plain = compute_losses(*model, single.shard, TrainOptions{}, single.constants);
+    const Losses single_scored = compute_losses(*model, single.shard, o, single.constants);
+    EXPECT_NEAR(single_scored.total.item<double>() - single_plain.total.item<double>(),
+                2.0 * single_plain.trajectory.item<double>(), 1e-4);
+    EXPECT_GT(text_encoder_gradient(single_scored.total - single_plain.total), 1e-3 * plain_gradient);
 }
 
 TEST(Losses, TempoIsTaughtTheClipsCycleLength) {

@@ -95,7 +95,8 @@ TEST(TrainSmoke, QuickTrainingLearnsLoadsAndGenerates) {
     const std::string tempo = dir + "/tempo";
     // (Trained here with the text path's root path as the energy score of two samples.)
     ASSERT_EQ(test::run_command(film_cmd + " --decoder-tempo --phase-align --text-samples 2 --trajectory-weight 0.1 "
-                                           "--trajectory-energy --trajectory-repulsion 0.5 --init " + film + " --out " + tempo,
+                                           "--trajectory-energy --trajectory-repulsion 0.5 --init " +
+                                           film + " --out " + tempo,
                                 &log),
               0)
         << log;

@@ -19,9 +19,12 @@ TEST(GuiRobust, LosingTheXServerEndsCleanly) {
         // Kill the server 0 .. 1.5 s after the window appears, while the model loads. Waiting for
         // the window rather than a fixed time after the start: on a loaded machine the process
         // took more than 1.5 s to reach the display, and the kill came before it.
-        const std::string socket = "/tmp/.X11-unix/X" + std::to_string(180 + run);
+        // The server counts as up when it answers, not when its socket exists: under load the
+        // window once failed to open a display whose socket check had passed ("Failed to open
+        // display").
         const std::string script = "Xvfb " + display + " -screen 0 1280x720x24 >/dev/null 2>&1 & xp=$!; "
-                                   "for i in $(seq 100); do [ -S " + socket + " ] && break; sleep 0.1; done; "
+                                   "for i in $(seq 300); do xwininfo -display " + display +
+                                   " -root >/dev/null 2>&1 && break; sleep 0.1; done; "
                                    "DISPLAY=" + display + " " + std::string(TEMOS_VIZ_BINARY) + " & ap=$!; "
                                    "for i in $(seq 300); do xwininfo -display " + display +
                                    " -root -tree 2>/dev/null | grep -q temos-viz && break; sleep 0.1; done; sleep " +

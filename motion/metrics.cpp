@@ -171,6 +171,7 @@ MultiSampleMetrics compute_multi_sample_metrics(const std::vector<const Motion*>
     if (ground_truth.empty()) throw std::invalid_argument("metrics: no sequences");
     MultiSampleMetrics out;
     std::vector<PairSums> all, best, worst;
+    std::vector<std::vector<PairSums>> by_index;
     for (size_t i = 0; i < ground_truth.size(); ++i) {
         if (samples[i].empty()) throw std::invalid_argument("metrics: a sequence has no samples");
         int bi = 0, wi = 0;
@@ -179,6 +180,8 @@ MultiSampleMetrics compute_multi_sample_metrics(const std::vector<const Motion*>
         for (size_t k = 0; k < samples[i].size(); ++k) {
             if (!ground_truth[i] || !samples[i][k]) throw std::invalid_argument("metrics: null motion");
             mine.push_back(pair_sums(*ground_truth[i], *samples[i][k], options));
+            if (by_index.size() <= k) by_index.emplace_back();
+            by_index[k].push_back(mine.back());
             const double root_ape = mine.back().ape_root / mine.back().frames;
             if (root_ape < bv) { bv = root_ape; bi = static_cast<int>(k); }
             if (root_ape > wv) { wv = root_ape; wi = static_cast<int>(k); }
@@ -192,6 +195,7 @@ MultiSampleMetrics compute_multi_sample_metrics(const std::vector<const Motion*>
     out.average = finish(all);
     out.best = finish(best);
     out.worst = finish(worst);
+    for (const auto& sums : by_index) out.by_index.push_back(finish(sums));
     return out;
 }
 

@@ -63,11 +63,13 @@ MotionMetrics compute_metrics(const Motion& ground_truth, const Motion& generate
 // Several samples per sequence (Table 2 of the paper). For each sequence, the best and the worst
 // sample are chosen by that sequence's root APE; `best` and `worst` are the metrics over the chosen
 // pairs, `average` pools every (ground truth, sample) pair (with N samples per sequence this equals
-// the mean of the N single-sample evaluations). Sequences need at least one sample.
+// the mean of the N single-sample evaluations), and `by_index[k]` pools the k-th sample of every
+// sequence that has one. Sequences need at least one sample.
 struct MultiSampleMetrics {
     MotionMetrics average;
     MotionMetrics best;
     MotionMetrics worst;
+    std::vector<MotionMetrics> by_index;
     std::vector<int> best_index;   // per sequence, the chosen sample
     std::vector<int> worst_index;
 };

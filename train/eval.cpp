@@ -621,11 +621,7 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         // Sample k of every text comes from one and the same noise (seeded as the release seeds
         // it), so the one-sample row is one draw for the whole split, not an average over texts.
         std::vector<double> root_ape_by_sample_index;
-        for (int k = 0; k < N; ++k) {
-            std::vector<std::pair<const Motion*, const Motion*>> p;
-            for (size_t i = 0; i < gt.size(); ++i) p.emplace_back(&gt[i], &samples[i][k]);
-            root_ape_by_sample_index.push_back(compute_metrics(p).ape.root);
-        }
+        for (const MotionMetrics& m : multi.by_index) root_ape_by_sample_index.push_back(m.ape.root);
         std::snprintf(line, sizeof line,
                       "one sample by sample index (index k of every text draws the same noise): root APE %.3f for "
                       "index 0 (the 1-sample row), %.3f..%.3f over the %d indices\n",

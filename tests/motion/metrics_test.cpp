@@ -150,6 +150,11 @@ TEST(Metrics, BestAndWorstAreChosenPerSequenceByRootApe) {
     EXPECT_NEAR(r.worst.ape.root, (6.0 + 5.0) * k / 2.0, 1e-6);
     EXPECT_NEAR(r.average.ape.root, (5.0 + 2.0 + 6.0 + 5.0 + 0.0 + 3.0) * k / 6.0, 1e-6);
     EXPECT_EQ(r.average.sequences, 6);
+    // Sample k of each sequence, pooled: as the pairs of that index evaluated on their own.
+    ASSERT_EQ(r.by_index.size(), 3u);
+    EXPECT_NEAR(r.by_index[0].ape.root, (5.0 + 5.0) * k / 2.0, 1e-6);
+    EXPECT_NEAR(r.by_index[2].ape.root, compute_metrics({{&gt1, &s21}, {&gt2, &s13}}).ape.root, 1e-12);
+    EXPECT_EQ(r.by_index[1].sequences, 2);
     EXPECT_LE(r.best.ape.root, r.average.ape.root);
     EXPECT_GE(r.worst.ape.root, r.average.ape.root);
     EXPECT_THROW(compute_multi_sample_metrics({&gt1}, {{}}), std::invalid_argument);

@@ -494,27 +494,59 @@ std::vector<float> cycle_warped_positions(const std::vector<int>& starts, int st
     return out;
 }
 
+namespace {
+
+// The wrist whose sideways (x') swing times a wave: the named hand, the left one for both hands, and
+// for goodbyes, whose label does not say the hand (a mirrored clip waves with the other one), the
+// wrist that swings further.
+int waving_wrist(const Features& f, const std::string& content) {
+    if (content == "wave-right-hand") return kRW;
+    if (content == "wave-left-hand" || content == "wave-both-hands") return kLW;
+    const auto sideways_range = [&](int wrist) {
+        const int x = local_feature_dim(wrist);
+        float lo = f.at(0, x), hi = lo;
+        for (int t = 1; t < f.frames; ++t) lo = std::min(lo, f.at(t, x)), hi = std::max(hi, f.at(t, x));
+        return hi - lo;
+    };
+    return sideways_range(kRW) > sideways_range(kLW) ? kRW : kLW;
+}
+
+}  // namespace
+
 std::vector<int> cycle_start_frames(const Features& f, const std::string& content) {
+    if (f.frames < 3) return {};
     const auto coordinate = [](int joint, int axis) { return local_feature_dim(joint) + axis; };
     std::vector<double> signal(static_cast<size_t>(f.frames));
     double min_range = 0;
+    int peak_radius = 1;
     if (content.rfind("walk", 0) == 0 || content == "run" || content == "dash") {
         for (int t = 0; t < f.frames; ++t) signal[t] = f.at(t, coordinate(kLA, 2)) - f.at(t, coordinate(kRA, 2));
-        min_range = 300;
-    } else if (content.rfind("wave-", 0) == 0) {
-        const int wrist = content == "wave-right-hand" ? kRW : kLW;
+        min_range = 200;
+        // Slow strides wobble near their peak (the sad walk to the left has two maxima 4-5 frames
+        // apart in several strides), and each would count as a cycle; the quickest strides, of the
+        // dashes, last 7 frames or more.
+        peak_radius = 5;
+    } else if (content.rfind("wave-", 0) == 0 || content == "bye" || content == "byebye") {
+        const int wrist = waving_wrist(f, content);
         for (int t = 0; t < f.frames; ++t) signal[t] = f.at(t, coordinate(wrist, 0));
         min_range = 60;
     } else {
         return {};
     }
     std::vector<int> starts;
-    if (f.frames < 3) return starts;
     const auto [lo, hi] = std::minmax_element(signal.begin(), signal.end());
     if (*hi - *lo < min_range) return starts;
     const double top = *lo + 0.7 * (*hi - *lo);
+    // A start is the highest point within peak_radius frames: no higher one before it, none as high after.
+    const auto is_peak = [&](int t) {
+        for (int u = std::max(0, t - peak_radius); u < t; ++u)
+            if (signal[u] > signal[t]) return false;
+        for (int u = t + 1; u <= std::min(f.frames - 1, t + peak_radius); ++u)
+            if (signal[u] >= signal[t]) return false;
+        return true;
+    };
     for (int t = 1; t + 1 < f.frames; ++t)
-        if (signal[t] >= signal[t - 1] && signal[t] > signal[t + 1] && signal[t] > top) starts.push_back(t);
+        if (signal[t] > top && is_peak(t)) starts.push_back(t);
     return starts;
 }
 

@@ -92,11 +92,14 @@ std::vector<int> repeat_contents(const MotionDataset& ds, const std::vector<int>
 
 // Frames where a periodic motion is at the same point of its cycle, in the body's heading frame:
 //   walks (every direction and turn), runs, dashes: where the left foot is furthest ahead of the
-//     right one, the local maxima of (left ankle z' - right ankle z'), when its range exceeds 300
-//     units (a stride);
-//   hand waves: the local maxima of the waving wrist's x' (the left one for both hands), when its
+//     right one, the local maxima of (left ankle z' - right ankle z'), when its range exceeds 200
+//     units (a stride: the slow sad and timid walks to the left part the feet by 250-300, and a
+//     model trained without their cycles glides on them);
+//   hand waves and goodbyes: the local maxima of the waving wrist's x' (the left one for both
+//     hands; for "bye" and "byebye", which name no hand, the wrist that swings further), when its
 //     range exceeds 60 units;
-// only maxima in the top 30 % of the range count. Other contents, and clips without such a cycle,
+// only maxima in the top 30 % of the range count, and of a stride only the highest within 5 frames
+// (slow strides wobble near their peak). Other contents, and clips without such a cycle,
 // give none. Training windows that start there all begin at the same point of the cycle
 // (TrainOptions::phase_align). `content` is the label that goes with `features` (mirror_content
 // for the mirrored clip).

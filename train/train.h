@@ -151,12 +151,12 @@ struct TrainOptions {
     // length each time they are drawn (0 = whole clips, as the paper). A step costs about the padded
     // batch length (attention: its square), and the few long clips made the average step 3x dearer.
     int crop_frames = 0;
-    // Not in the paper: periodic clips (walks, runs and hand waves; tv::cycle_start_frames) are
-    // trained from a frame at one fixed point of their cycle (the left foot furthest ahead, the
-    // waving hand at its outermost), a random such frame each time they are drawn. The clips of one
-    // sentence otherwise start at every point of the cycle, and a sentence decoded against all of
-    // them learns their average: legs that do not step, hands that do not wave. Generated walks
-    // then start with the left foot ahead.
+    // Not in the paper: periodic clips (walks, runs, hand waves and goodbyes;
+    // tv::cycle_start_frames) are trained from a frame at one fixed point of their cycle (the left
+    // foot furthest ahead, the waving hand at its outermost), a random such frame each time they
+    // are drawn. The clips of one sentence otherwise start at every point of the cycle, and a
+    // sentence decoded against all of them learns their average: legs that do not step, hands that
+    // do not wave. Generated walks then start with the left foot ahead.
     bool phase_align = false;
     // Not in the paper; with phase_align and a decoder tempo: the decoder is trained on each
     // periodic clip's own time, warped so that every one of its cycles (tv::cycle_warped_positions)

@@ -162,7 +162,7 @@ TrainingData load_training_data(const TrainOptions& o, const std::function<void(
             aligned += !d.cycle_starts[i].empty();
         }
         log("phase alignment: " + std::to_string(aligned) + " of " + std::to_string(d.train_clips.size()) +
-            " training clips walk, run or wave; they start at one point of their cycle");
+            " training clips walk, run, wave or wave goodbye; they start at one point of their cycle");
         if (o.phase_warp) {
             const WarpTime warp = warp_time(o.arch);
             const size_t warped = std::count_if(d.train_clips.begin(), d.train_clips.end(), [&](int i) {

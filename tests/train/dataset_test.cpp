@@ -226,6 +226,41 @@ TEST(Dataset, CycleStartsOfWavesAreTheWavingHandsOutermostFrames) {
     EXPECT_TRUE(cycle_start_frames(f, "bow").empty());
 }
 
+TEST(Dataset, CycleStartsOfGoodbyesFollowTheWristThatSwings) {
+    // A goodbye names no hand: this one waves with the right, its mirror image with the left.
+    Features bye = make_features(40);
+    Features mirrored = make_features(40);
+    constexpr int kRightWristX = kFeatLocalJoints + 3 * (kRW - 1), kLeftWristX = kFeatLocalJoints + 3 * (kLW - 1);
+    for (int t = 0; t < bye.frames; ++t) {
+        bye.at(t, kRightWristX) = 300.0f + 80.0f * std::sin(2.0 * M_PI * (t - 2) / 8.0);
+        mirrored.at(t, kLeftWristX) = bye.at(t, kRightWristX);
+    }
+    EXPECT_EQ(cycle_start_frames(bye, "bye"), (std::vector<int>{4, 12, 20, 28, 36}));
+    EXPECT_EQ(cycle_start_frames(mirrored, "byebye"), (std::vector<int>{4, 12, 20, 28, 36}));
+}
+
+TEST(Dataset, CycleStartsFindTheShortStridesOfSlowSidesteps) {
+    // The sad and the timid ("not-confident") walks to the left part the feet by about 250 and 300
+    // units forward; a 300-unit stride rule missed them, and a model trained without their cycle
+    // glided on them (the motion path of the sad one moved its limbs at 0.02 of the clip's speed).
+    const std::string folder = bandai_folder(1);
+    TV_REQUIRE_DATA(folder, "Bandai Namco dataset 1");
+    const MotionDataset ds = build_dataset({folder});
+    int checked = 0;
+    for (const auto& c : ds.clips) {
+        if (c.name != "dataset-1_walk-left_sad_001" && c.name != "dataset-1_walk-left_not-confident_001") continue;
+        const std::vector<int> starts = cycle_start_frames(c.features, c.content);
+        ASSERT_GE(starts.size(), 3u) << c.name;
+        // Their strides last 1.3-1.5 s (about 17 frames), and their feet wobble near the peak of
+        // a stride: maxima 4-5 frames apart are one stride, not two.
+        EXPECT_GE(cycle_length_frames(starts), 15) << c.name;
+        EXPECT_LE(cycle_length_frames(starts), 19) << c.name;
+        for (size_t k = 1; k < starts.size(); ++k) EXPECT_GE(starts[k] - starts[k - 1], 12) << c.name << " " << starts[k];
+        ++checked;
+    }
+    EXPECT_EQ(checked, 2);
+}
+
 TEST(Dataset, CycleWarpedTimeGivesEveryCycleTheReferenceLength) {
     // Cycles of 10, 14 and 12 frames (median 12), a reference of 12 units per cycle.
     const std::vector<int> starts = {5, 15, 29, 41};

@@ -27,76 +27,113 @@ const std::map<std::string, Phrasings>& content_table() {
         // encoder has to read the verb. Each held-out verb phrase keeps a word no training sentence
         // uses (tested), and none is a training phrase with one word swapped ("walks ahead" is not
         // trained, as "strolls ahead" is held out), so they still measure generalisation to new words.
+        // The later phrasings of each list (from "marches forward" on for walks) widen the verbs an
+        // annotator might use, so that the encoder learns a region of GloVe space per action rather
+        // than a few points; none uses a word of the held-out set (tested), and subjects and adverbs
+        // were widened the same way.
         t["walk"] = {{"walks forward", "is walking forward", "walks straight ahead", "takes a few steps forward",
                       "walks forwards", "walks", "is walking", "walks in a straight line",
-                      "walks a few steps", "goes for a short walk", "steps forward"},
+                      "walks a few steps", "goes for a short walk", "steps forward",
+                      "marches forward", "strides forward", "ambles along", "paces forward", "walks across the room",
+                      "advances with a few steps"},
                      {"strolls ahead", "moves forward on foot"}};
         t["walk-back"] = {{"walks backwards", "is walking backward", "steps backwards", "walks back",
                            "walks backward", "is walking backwards", "takes a few steps back", "steps back",
-                           "walks in reverse", "backs up"},
+                           "walks in reverse", "backs up",
+                           "backs away", "goes backwards", "heads backward", "paces backwards", "walks backward across the room"},
                           {"moves backward step by step", "retreats without turning around"}};
         t["walk-left"] = {{"walks to the left", "walks sideways to the left", "steps sideways to the left",
                            "is walking toward the left", "steps to the left",
                            "is walking to the left", "walks sideways toward the left", "takes steps to the left",
-                           "shuffles sideways to the left"},
+                           "shuffles sideways to the left",
+                           "goes sideways to the left", "slides sideways to the left", "crosses sideways to the left",
+                           "strides sideways to the left", "edges sideways to the left"},
                           {"moves sideways in the left direction", "sidesteps left"}};
         t["walk-turn-left"] = {{"walks and turns left", "walks forward and turns to the left",
                                 "turns left while walking", "walks in a curve to the left",
                                 "walks and turns to the left", "is walking and turning left",
                                 "curves to the left while walking", "walks around a corner to the left",
-                                "walks and veers left"},
+                                "walks and veers left",
+                                "walks forward and swerves to the left", "walks in an arc to the left",
+                                "walks and heads off to the left", "walks and bears left",
+                                "walks and swings around to the left"},
                                {"makes a left turn as they walk", "walks then changes direction to the left"}};
         t["run"] = {{"runs forward", "is running", "jogs forward", "runs ahead", "runs", "is running forward",
-                     "jogs", "runs in a straight line", "goes for a run", "jogs ahead", "runs forwards"},
+                     "jogs", "runs in a straight line", "goes for a run", "jogs ahead", "runs forwards",
+                     "hurries forward", "is running ahead", "trots forward", "runs along", "lopes forward",
+                     "runs across the room", "breaks into a run"},
                     {"is jogging straight ahead", "goes forward at a running pace"}};
         t["dash"] = {{"sprints forward", "dashes forward", "runs very fast", "sprints", "is sprinting",
                       "sprints ahead", "dashes ahead", "sprints straight ahead", "runs quickly forward",
-                      "is dashing forward"},
+                      "is dashing forward",
+                      "bolts forward", "charges forward", "runs flat out", "sprints across the room", "bolts ahead",
+                      "runs extremely fast"},
                      {"races ahead at full speed", "rushes forward as fast as possible"}};
         t["bow"] = {{"bows", "bows politely", "takes a bow", "bends forward in a bow", "is bowing", "bows down",
-                     "bows forward", "gives a bow", "bows to someone"},
+                     "bows forward", "gives a bow", "bows to someone",
+                     "does a bow", "bends over in a bow", "bows in thanks", "leans forward into a bow"},
                     {"makes a respectful bow", "greets with a deep bow"}};
         t["bye"] = {{"waves goodbye", "says goodbye with a wave of the hand", "waves a hand to say bye",
-                     "waves bye", "is waving goodbye", "says bye with a hand", "waves a hand goodbye"},
+                     "waves bye", "is waving goodbye", "says bye with a hand", "waves a hand goodbye",
+                     "waves to say goodbye", "waves goodbye to someone", "says goodbye and waves", "gives a goodbye wave"},
                     {"bids farewell with a hand wave"}};
         t["byebye"] = {{"waves goodbye repeatedly", "waves bye bye with big movements", "keeps waving goodbye",
-                        "waves bye bye", "is waving goodbye over and over", "waves goodbye many times"},
+                        "waves bye bye", "is waving goodbye over and over", "waves goodbye many times",
+                        "keeps waving bye bye", "waves goodbye continuously", "waves goodbye for a long time",
+                        "waves bye bye many times"},
                        {"waves farewell again and again"}};
         t["guide"] = {{"shows the way with an arm gesture", "guides someone with the hand",
                        "points the way with an open hand", "shows someone the way", "guides someone",
-                       "gestures the way with the arm"},
+                       "gestures the way with the arm",
+                       "leads someone with the hand", "ushers someone forward", "indicates the way with the arm",
+                       "points out the way"},
                       {"directs somebody with a sweep of the arm"}};
         t["call"] = {{"calls someone over", "beckons someone to come closer", "calls out and waves someone over",
-                      "calls to someone", "waves someone closer", "gestures someone to come over"},
+                      "calls to someone", "waves someone closer", "gestures someone to come over",
+                      "waves someone in", "motions someone to come closer", "beckons to someone"},
                      {"summons somebody with a hand gesture"}};
         t["respond"] = {{"responds to someone", "answers someone with a gesture", "replies with a gesture",
-                         "gestures in reply", "responds with a gesture"},
+                         "gestures in reply", "responds with a gesture",
+                         "answers someone", "replies to someone with the hands", "gives a reply with a gesture"},
                         {"reacts to a question"}};
         t["punch"] = {{"punches", "throws a punch", "punches forward", "punches with the fist", "is punching",
-                       "does a punch", "punches straight ahead"},
+                       "does a punch", "punches straight ahead",
+                       "throws a straight punch", "lands a punch", "punches hard", "throws a fist forward"},
                       {"strikes with a fist", "hits forward with a jab"}};
         t["kick"] = {{"kicks", "kicks forward", "kicks with one leg", "does a kick", "is kicking",
-                      "kicks out with a leg", "does a forward kick"},
+                      "kicks out with a leg", "does a forward kick",
+                      "does a front kick", "kicks a leg out", "lifts a leg and kicks", "kicks high",
+                      "swings a leg in a kick"},
                      {"strikes with the foot", "delivers a kick"}};
         t["slash"] = {{"slashes with a sword", "swings a sword", "slashes", "is slashing with a sword",
-                       "swings a sword down", "attacks with a sword"},
+                       "swings a sword down", "attacks with a sword",
+                       "chops with a sword", "slices with a sword", "hacks with a sword", "brandishes a sword"},
                       {"cuts with a blade", "strikes with a katana"}};
         t["dance-short"] = {{"dances", "is dancing", "does a short dance", "dances a little", "does a little dance",
-                             "is dancing a bit"},
+                             "is dancing a bit",
+                             "dances around", "does a few dance steps", "dances to some music"},
                             {"performs a brief dance routine"}};
         t["wave-both-hands"] = {{"waves both hands", "waves with both hands", "waves both arms",
-                                 "is waving both hands", "waves with both arms", "waves both hands above the head"},
+                                 "is waving both hands", "waves with both arms", "waves both hands above the head",
+                                 "waves both hands side to side", "waves both arms back and forth",
+                                 "gives a wave with both hands", "swings both arms from side to side"},
                                 {"greets with both hands waving", "shakes both hands in the air"}};
         t["wave-left-hand"] = {{"waves the left hand", "waves with the left hand", "waves using the left arm",
-                                "is waving the left hand", "waves the left arm", "waves the left hand back and forth"},
+                                "is waving the left hand", "waves the left arm", "waves the left hand back and forth",
+                                "waves the left hand side to side", "gives a wave with the left hand",
+                                "waves hello with the left hand", "swings the left hand back and forth"},
                                {"greets with the left hand", "signals with the left hand"}};
         t["raise-up-both-hands"] = {{"raises both hands", "raises both arms up", "lifts both hands up",
                                      "is raising both hands", "raises both hands up", "lifts both arms",
-                                     "raises both arms above the head"},
+                                     "raises both arms above the head",
+                                     "raises both arms high", "lifts both hands high", "reaches up with both arms",
+                                     "throws both hands up"},
                                     {"puts both hands up in the air", "holds both arms overhead"}};
         t["raise-up-left-hand"] = {{"raises the left hand", "lifts the left arm up", "raises the left arm",
                                     "is raising the left hand", "lifts the left hand", "raises the left hand up",
-                                    "lifts the left arm above the head"},
+                                    "lifts the left arm above the head",
+                                    "raises the left hand high", "reaches up with the left hand", "lifts the left hand high",
+                                    "sticks the left hand up"},
                                    {"puts the left hand up in the air", "holds the left arm overhead"}};
         // Right-side contents: the left ones mirrored.
         for (const char* left : {"walk-left", "walk-turn-left", "wave-left-hand", "raise-up-left-hand"}) {
@@ -124,36 +161,38 @@ const std::map<std::string, StylePhrasings>& style_table() {
     static const std::map<std::string, StylePhrasings> table = [] {
         std::map<std::string, StylePhrasings> t;
         t["normal"] = {kNeutralSubjects, {}, kHeldNeutralSubjects, {}};
-        t["happy"] = {{"a happy person", "a cheerful man", "a happy woman"}, {"happily", "cheerfully"},
+        t["happy"] = {{"a happy person", "a cheerful man", "a happy woman", "a cheery person"}, {"happily", "cheerfully", "merrily"},
                       {"a joyful person"}, {"joyfully"}};
-        t["sad"] = {{"a sad person", "an unhappy man", "a sad woman"}, {"sadly"},
+        t["sad"] = {{"a sad person", "an unhappy man", "a sad woman", "a depressed person"}, {"sadly", "unhappily"},
                     {"a gloomy person"}, {"sorrowfully"}};
-        t["angry"] = {{"an angry person", "an angry man"}, {"angrily"}, {"a furious person"}, {"furiously"}};
-        t["proud"] = {{"a proud person", "a proud man"}, {"proudly"}, {"an arrogant person"}, {"haughtily"}};
-        t["not-confident"] = {{"an insecure person", "a shy person", "a timid man"}, {"timidly", "shyly"},
+        t["angry"] = {{"an angry person", "an angry man", "an irritated man", "an enraged person"}, {"angrily", "irritably"}, {"a furious person"}, {"furiously"}};
+        t["proud"] = {{"a proud person", "a proud man", "a vain man", "a pompous person"}, {"proudly", "pompously"}, {"an arrogant person"}, {"haughtily"}};
+        t["not-confident"] = {{"an insecure person", "a shy person", "a timid man", "an anxious person", "a hesitant man"},
+                              {"timidly", "shyly", "hesitantly"},
                               {"a nervous person"}, {"nervously"}};
-        t["masculinity"] = {{"a masculine man", "a manly person", "a strong man"}, {"in a masculine way"},
+        t["masculinity"] = {{"a masculine man", "a manly person", "a strong man", "a tough man"}, {"in a masculine way", "in a tough way"},
                             {"a macho man"}, {"in a manly way"}};
         t["masculine"] = t["masculinity"];
-        t["feminine"] = {{"a feminine woman", "a graceful woman"}, {"in a feminine way", "gracefully"},
+        t["feminine"] = {{"a feminine woman", "a graceful woman", "a girly woman"}, {"in a feminine way", "gracefully", "daintily"},
                          {"a ladylike woman"}, {"elegantly"}};
-        t["childish"] = {{"a child", "a childish person", "a little kid"}, {"playfully", "like a child"},
+        t["childish"] = {{"a child", "a childish person", "a little kid", "a small child"}, {"playfully", "like a child", "childishly"},
                          {"a young kid"}, {"like a little boy"}};
-        t["youthful"] = {{"a young person", "a youthful man", "a teenager"}, {"in a youthful way"},
+        t["youthful"] = {{"a young person", "a youthful man", "a teenager", "a young woman"}, {"in a youthful way", "youthfully"},
                          {"a youngster"}, {"like a young man"}};
-        t["old"] = {{"an old man", "an elderly person", "an old woman", "a senior"}, {"slowly", "stiffly"},
+        t["old"] = {{"an old man", "an elderly person", "an old woman", "a senior", "an old lady"}, {"slowly", "stiffly"},
                     {"an aged person", "a grandpa"}, {"feebly"}};
         t["elderly"] = t["old"];
-        t["tired"] = {{"a tired person", "an exhausted man", "a tired man"}, {"wearily", "tiredly"},
+        t["tired"] = {{"a tired person", "an exhausted man", "a tired man", "a sleepy person"}, {"wearily", "tiredly", "sleepily"},
                       {"a weary person", "a fatigued person"}, {"sluggishly"}};
         t["exhausted"] = t["tired"];
-        t["active"] = {{"an energetic person", "an active man", "a lively person"}, {"energetically", "vigorously"},
+        t["active"] = {{"an energetic person", "an active man", "a lively person", "an athletic person"},
+                       {"energetically", "vigorously", "with energy"},
                        {"a dynamic person"}, {"briskly"}};
-        t["musical"] = {{"a performer", "a stage actor"}, {"theatrically", "like in a musical"},
+        t["musical"] = {{"a performer", "a stage actor", "a theater performer"}, {"theatrically", "like in a musical", "with a flourish"},
                         {"an actor on stage"}, {"dramatically"}};
-        t["giant"] = {{"a giant", "a huge heavy man", "a big heavy person"}, {"heavily", "ponderously"},
+        t["giant"] = {{"a giant", "a huge heavy man", "a big heavy person", "a massive man"}, {"heavily", "ponderously"},
                       {"a gigantic person"}, {"like a giant"}};
-        t["chimpira"] = {{"a thug", "a delinquent", "a punk"}, {"in a swaggering way", "like a thug"},
+        t["chimpira"] = {{"a thug", "a delinquent", "a punk", "a bully"}, {"in a swaggering way", "like a thug", "like a bully"},
                          {"a hoodlum"}, {"like a gangster"}};
         return t;
     }();

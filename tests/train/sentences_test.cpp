@@ -131,6 +131,29 @@ TEST(Sentences, EveryHeldOutVerbPhraseHasAWordTrainingNeverUses) {
         }
 }
 
+// The test above lets a held-out phrase lose all but one of its new words to training; widening
+// the training table must not do even that, or the held-out measure changes under the model card's
+// figures. Every word that only the held-out verb phrases and styles used when the table was last
+// widened stays out of training.
+TEST(Sentences, HeldOutWordsStayOutOfTraining) {
+    const auto train = sentence_vocabulary({PhrasingSet::kTrain});
+    const auto all = sentence_vocabulary({PhrasingSet::kTrain, PhrasingSet::kHeldOut});
+    const std::vector<std::string> held_only = {
+        "again", "aged", "air", "arrogant", "as", "at", "bids", "blade", "boy", "brief", "briskly", "by",
+        "changes", "cuts", "deep", "delivers", "direction", "directs", "dramatically", "dynamic", "elegantly",
+        "farewell", "fatigued", "feebly", "foot", "full", "furious", "furiously", "gangster", "gigantic",
+        "gloomy", "grandpa", "greets", "haughtily", "hits", "holds", "hoodlum", "individual", "jab", "jogging",
+        "joyful", "joyfully", "katana", "ladylike", "macho", "makes", "moves", "nervous", "nervously", "on",
+        "overhead", "pace", "performs", "possible", "puts", "question", "races", "reacts", "respectful",
+        "retreats", "routine", "rushes", "shakes", "sidesteps", "signals", "sluggishly", "somebody",
+        "sorrowfully", "speed", "step", "strikes", "strolls", "summons", "sweep", "then", "they", "turn",
+        "weary", "without", "youngster"};
+    for (const auto& w : held_only) {
+        EXPECT_TRUE(std::binary_search(all.begin(), all.end(), w)) << w << " is no longer a held-out word";
+        EXPECT_FALSE(std::binary_search(train.begin(), train.end(), w)) << w << " is now a training word";
+    }
+}
+
 TEST(Sentences, ReferenceSentenceIsTheFirstTrainingPhrasing) {
     EXPECT_EQ(reference_sentence("walk"), "a person walks forward");
     EXPECT_EQ(verb_phrases("walk", PhrasingSet::kTrain).front(), "walks forward");

@@ -36,9 +36,9 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     auto model = Temos::load(dir);
     EXPECT_EQ(model->config().text_encoder.kind, TextEncoderKind::kGlove);
     EXPECT_NE(model->config().provenance.find("Bandai Namco"), std::string::npos);
-    // Its samples are drawn 1.2 times wider than the network's sigma (chosen on the validation
-    // split); without it they would spread less than the model card says.
-    EXPECT_EQ(model->config().sampling.text_sigma_scale, 1.2);
+    // Its samples are drawn at the network's own sigma (scale 1.0, chosen on the validation split
+    // among 1.0 and 1.2); the scale is written out so that a retrained bundle states its own.
+    EXPECT_EQ(model->config().sampling.text_sigma_scale, 1.0);
 
     const TextTokens t = model->tokenize("A person zorblaxes forward");
     EXPECT_EQ(t.unknown_words, std::vector<std::string>{"zorblaxes"});
@@ -49,12 +49,11 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     const double wave = mean_travel(*model, "a person waves the left hand");
     const double raise = mean_travel(*model, "someone raises both hands");
     // Real Bandai Namco walks cover about 670 units/s (3,300 in these 4.96 s), runs about 2,100 (3.1x).
-    // The model walks at about the real speed (3,598) but runs cover only 3,716, 1.03x its walk:
-    // runs must at least cover more ground (the model card lists the root-speed shortfall of runs
-    // asked for longer than their clips last; the default model before this one ran 1.22x its walk,
-    // and two of these five runs jog, at 550-650 units/s).
+    // The model walks at about the real speed (3,637) but its runs, asked for longer than their
+    // clips last, cover only 5,133, 1.41x its walk (the model card lists that shortfall): at least
+    // 1.2x, as before the default model whose runs reached only 1.03x (two of its five jogged).
     EXPECT_GT(walk, 2500.0);
-    EXPECT_GT(run, walk);
+    EXPECT_GT(run, 1.2 * walk);
     EXPECT_LT(wave, 600.0);
     EXPECT_LT(raise, 600.0);
 }

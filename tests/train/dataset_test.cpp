@@ -219,7 +219,7 @@ TEST(Dataset, CycleStartsOfWalksAreTheStridesWithTheLeftFootAhead) {
 TEST(Dataset, CycleStartsOfWavesAreTheWavingHandsOutermostFrames) {
     // The right wrist swings sideways (x') with a period of 8 frames and an amplitude of 100 units.
     Features f = make_features(40);
-    constexpr int kRightWristX = kFeatLocalJoints + 3 * (kRW - 1);
+    constexpr int kRightWristX = local_feature_dim(kRW);
     for (int t = 0; t < f.frames; ++t) f.at(t, kRightWristX) = 300.0f + 100.0f * std::sin(2.0 * M_PI * (t - 2) / 8.0);
     EXPECT_EQ(cycle_start_frames(f, "wave-right-hand"), (std::vector<int>{4, 12, 20, 28, 36}));
     EXPECT_TRUE(cycle_start_frames(f, "wave-left-hand").empty());  // the left wrist does not move
@@ -230,7 +230,7 @@ TEST(Dataset, CycleStartsOfGoodbyesFollowTheWristThatSwings) {
     // A goodbye names no hand: this one waves with the right, its mirror image with the left.
     Features bye = make_features(40);
     Features mirrored = make_features(40);
-    constexpr int kRightWristX = kFeatLocalJoints + 3 * (kRW - 1), kLeftWristX = kFeatLocalJoints + 3 * (kLW - 1);
+    constexpr int kRightWristX = local_feature_dim(kRW), kLeftWristX = local_feature_dim(kLW);
     for (int t = 0; t < bye.frames; ++t) {
         bye.at(t, kRightWristX) = 300.0f + 80.0f * std::sin(2.0 * M_PI * (t - 2) / 8.0);
         mirrored.at(t, kLeftWristX) = bye.at(t, kRightWristX);

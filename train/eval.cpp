@@ -624,10 +624,11 @@ EvalReport evaluate_model(const EvalOptions& o, const std::function<void(const s
         for (const MotionMetrics& m : multi.by_index) root_ape_by_sample_index.push_back(m.ape.root);
         std::snprintf(line, sizeof line,
                       "one sample by sample index (index k of every text draws the same noise): root APE %.3f for "
-                      "index 0 (the 1-sample row), %.3f..%.3f over the %d indices\n",
+                      "index 0 (the 1-sample row), %.3f..%.3f over the %d indices; the diversity rests on the same "
+                      "%d draws, so compare models' diversity at 10 samples or more\n",
                       root_ape_by_sample_index[0],
                       *std::min_element(root_ape_by_sample_index.begin(), root_ape_by_sample_index.end()),
-                      *std::max_element(root_ape_by_sample_index.begin(), root_ape_by_sample_index.end()), N);
+                      *std::max_element(root_ape_by_sample_index.begin(), root_ape_by_sample_index.end()), N, N);
         checks << line;
     }
     std::snprintf(line, sizeof line,

@@ -36,9 +36,10 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     auto model = Temos::load(dir);
     EXPECT_EQ(model->config().text_encoder.kind, TextEncoderKind::kGlove);
     EXPECT_NE(model->config().provenance.find("Bandai Namco"), std::string::npos);
-    // Its samples are drawn at the network's own sigma (scale 1.0, chosen on the validation split
-    // among 1.0 and 1.2); the scale is written out so that a retrained bundle states its own.
-    EXPECT_EQ(model->config().sampling.text_sigma_scale, 1.0);
+    // Its samples are drawn at 0.9 of the network's sigma (the smallest scale of 0.8..1.1 whose
+    // validation diversity over 10 samples reaches 0.15 m); the scale is written out so that a
+    // retrained bundle states its own.
+    EXPECT_EQ(model->config().sampling.text_sigma_scale, 0.9);
 
     const TextTokens t = model->tokenize("A person zorblaxes forward");
     EXPECT_EQ(t.unknown_words, std::vector<std::string>{"zorblaxes"});
@@ -49,9 +50,10 @@ TEST(DefaultModel, FoundLoadsAndMeansWhatItSays) {
     const double wave = mean_travel(*model, "a person waves the left hand");
     const double raise = mean_travel(*model, "someone raises both hands");
     // Real Bandai Namco walks cover about 670 units/s (3,300 in these 4.96 s), runs about 2,100 (3.1x).
-    // The model walks at about the real speed (3,637) but its runs, asked for longer than their
-    // clips last, cover only 5,133, 1.41x its walk (the model card lists that shortfall): at least
-    // 1.2x, as before the default model whose runs reached only 1.03x (two of its five jogged).
+    // The model walks at about the real speed (3,625) but its runs, asked for longer than their
+    // clips last (3.2 s median), slow down and cover only 4,409, 1.22x its walk (the model card
+    // lists that shortfall; the previous default model's 1.41x): at least 1.2x, as before the
+    // default model whose runs reached only 1.03x (two of its five jogged).
     EXPECT_GT(walk, 2500.0);
     EXPECT_GT(run, 1.2 * walk);
     EXPECT_LT(wave, 600.0);
